@@ -1,0 +1,1 @@
+"""The BoB search-and-track strategy (pure) and the agent node."""

@@ -1,0 +1,1 @@
+"""The BoB tracking metrics Xi and Theta (pure) and the metrics node."""

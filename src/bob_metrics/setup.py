@@ -1,0 +1,21 @@
+"""BoB tracking metrics and metrics node."""
+
+from setuptools import find_packages, setup
+
+PACKAGE = "bob_metrics"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    description="BoB tracking metrics and metrics node.",
+    license="Apache-2.0",
+    python_requires=">=3.11",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    entry_points={"console_scripts": []},
+)

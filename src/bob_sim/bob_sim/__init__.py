@@ -1,0 +1,1 @@
+"""BoB world kinematics and sensing, the batch simulator, scenarios and experiments."""

@@ -1,0 +1,27 @@
+"""`bob-sim`: the batch simulator's command line."""
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from bob_interfaces.validation import ParameterError
+from bob_sim.commands import run as run_command
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="bob-sim", description="The BoB batch simulator.")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    run_command.add_parser(commands)
+    args = parser.parse_args(argv)
+    try:
+        return args.handler(args)
+    except ParameterError as error:
+        print(f"bob-sim: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("bob-sim: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""The sub-commands of `bob-sim`, one module each."""

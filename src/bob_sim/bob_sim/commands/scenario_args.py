@@ -1,0 +1,60 @@
+"""The command-line options that pick a scenario and override its parameters, shared by commands."""
+
+import argparse
+
+from bob_interfaces.validation import ParameterError
+from bob_sim.scenario import Scenario, load_scenario
+from bob_sim.scenario.loading import parse_value
+
+# option dest -> the scenario key it sets
+SHORTCUTS = {
+    "agents": "fleet.agents",
+    "fast": "fleet.fast",
+    "targets": "targets.count",
+    "k": "fleet.k",
+    "k_fast": "fleet.k_fast",
+    "memory": "agent.t_mem",
+    "arena": "world.arena",
+    "target_speed": "targets.speed",
+    "steps": "run.steps",
+    "seed": "run.seed",
+    "replicas": "run.replicas",
+}
+
+
+def add_scenario_options(parser: argparse.ArgumentParser) -> None:
+    """--scenario, the shortcut options, and --set key=value."""
+    parser.add_argument("--scenario", default="evasive", help="preset name or YAML file (default: evasive)")
+    parser.add_argument("--agents", type=int, metavar="N", help="number of buoys")
+    parser.add_argument("--fast", type=int, metavar="F", help="how many of the N are fast (BoB-1)")
+    parser.add_argument("--targets", type=int, metavar="J", help="number of targets")
+    parser.add_argument("--k", type=int, metavar="K", help="topological neighbours of slow agents")
+    parser.add_argument("--k-fast", type=int, metavar="K", help="topological neighbours of fast agents")
+    parser.add_argument("--memory", type=int, metavar="T_MEM", help="memory length in steps")
+    parser.add_argument("--arena", type=float, metavar="L", help="arena side length")
+    parser.add_argument("--target-speed", type=float, metavar="V", help="target max speed v_o")
+    parser.add_argument("--steps", type=int, metavar="T", help="steps per replica")
+    parser.add_argument("--seed", type=int, metavar="S", help="run seed")
+    parser.add_argument("--replicas", type=int, metavar="R", help="independent replicas")
+    parser.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE",
+        help="any parameter, as section.name=value or an unambiguous name=value (repeatable)",
+    )  # fmt: skip
+
+
+def overrides_from(args: argparse.Namespace) -> dict[str, object]:
+    """The overrides that the options ask for, --set last."""
+    overrides: dict[str, object] = {
+        key: getattr(args, dest) for dest, key in SHORTCUTS.items() if getattr(args, dest) is not None
+    }
+    for item in args.set:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ParameterError("--set", item, "KEY=VALUE, e.g. --set agent.t_mem=10")
+        overrides[key.strip()] = parse_value(value.strip())
+    return overrides
+
+
+def scenario_from(args: argparse.Namespace) -> Scenario:
+    """The validated scenario the options describe."""
+    return load_scenario(args.scenario, overrides_from(args))

@@ -1,0 +1,1 @@
+"""World kinematics and sensing: placement, contacts and detections, and the agents' move."""

@@ -1,0 +1,45 @@
+# The seed paper's experiment (default): 50 buoys track one fast evasive target (MODEL.md section 7).
+name: evasive
+world:
+  arena: 30.0           # L: the arena is [-L/2, L/2]^2
+  wall_margin: 0.5      # agents are clamped to [-(L/2 - margin), L/2 - margin]
+  sensing_radius: 1.0   # rho: sensing and coverage radius
+fleet:
+  agents: 50            # N
+  fast: 0               # how many of the N are BoB-1 (the last indices)
+  k: 14                 # topological neighbours of a slow agent
+  k_fast: null          # of a fast agent (null: same as k)
+  v_slow: 0.1           # BoB-0 v_max
+  v_fast: 0.26          # BoB-1 v_max
+agent:
+  t_mem: 20             # memory length (steps)
+  omega: 1.0            # inertia weight
+  c: 0.5                # attraction gain
+  r_min: 2.0            # repulsion radius bounds and steps
+  r_max: 12.0
+  dr_search: 0.1
+  dr_track: 0.75
+  exponent: 6.0         # d
+  eps: 1.0e-9
+  speed_rule: cap       # cap | normalise
+targets:
+  count: 1              # J
+  policy: evasive       # evasive | waypoint | flee
+  speed: 0.3            # v_o
+  t_limit: 10
+  t_evade: 30
+  d_tt: 1.0
+  repulsion_radius: 1.0 # rho_R
+  exponent: 6.0
+  eps: 1.0e-9
+  counter: leaky        # leaky | strict
+  free_motion: straight # straight | waypoint
+  waypoint_reach: 1.5
+  waypoint_timeout: 200
+engine:
+  update_order: synchronous  # synchronous | sequential
+run:
+  steps: 400000
+  seed: 0
+  replicas: 1
+  window: 1000          # steps per window of the metric series

@@ -1,0 +1,24 @@
+"""BoB world, batch simulator, scenarios and experiments."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = "bob_sim"
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    description="BoB world, batch simulator, scenarios and experiments.",
+    license="Apache-2.0",
+    python_requires=">=3.11",
+    packages=find_packages(exclude=["test"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=False,
+    entry_points={"console_scripts": ["bob-sim = bob_sim.cli:main"]},
+)

@@ -1,0 +1,1 @@
+"""The BoB target policies (pure) and the target node."""
