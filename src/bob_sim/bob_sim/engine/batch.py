@@ -70,6 +70,8 @@ class BatchSimulation:
         self.params = kernel_params(scenario)
         self.agents = np.zeros((self.replicas, n), kernels.AGENT_DTYPE)
         self.targets = np.zeros((self.replicas, j), kernels.TARGET_DTYPE)
+        others = [[o for o in range(n) if o != i] for i in range(n)]
+        self.order = np.tile(np.array(others, dtype=np.int64).reshape(n, n - 1), (self.replicas, 1, 1))
         for r, key in enumerate(int(k) for k in self.keys):
             for i in range(n):
                 x, y = agent_start(key, i, arena)
@@ -96,7 +98,7 @@ class BatchSimulation:
         """Run `steps` more steps of every replica."""
         self._ensure_windows(self.t + steps)
         kernels.advance(
-            self.agents, self.targets, self.agent_k, self.agent_vmax, self.params, self.keys,
+            self.agents, self.targets, self.order, self.agent_k, self.agent_vmax, self.params, self.keys,
             self.t, steps, self.window, self.win_covered, self.win_tracking,
         )  # fmt: skip
         self.t += steps

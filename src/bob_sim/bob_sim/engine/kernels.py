@@ -244,42 +244,41 @@ def perceive_all(agents, targets, p, t):
 
 
 @njit(cache=True)
-def nearest_neighbours(i, snap_x, snap_y, k, nb_idx, nb_d2):
-    """Fill nb_idx[:k] with the k nearest other agents by (squared distance, index)."""
-    n = 0
-    for j in range(snap_x.shape[0]):
-        if j == i:
-            continue
+def nearest_neighbours(i, snap_x, snap_y, k, order, order_d2):
+    """Sort `order` (the other agents, in last step's order) by (squared distance, index); k nearest first.
+
+    Agents move little per step, so last step's order is nearly sorted and the insertion sort does
+    few shifts. The result depends only on the positions, never on the order it started from.
+    """
+    for q in range(order.shape[0]):
+        j = order[q]
         dx = snap_x[j] - snap_x[i]
         dy = snap_y[j] - snap_y[i]
-        d2 = dx * dx + dy * dy
-        if n < k:
-            slot = n
-            n += 1
-        elif d2 < nb_d2[k - 1]:
-            slot = k - 1
-        else:
-            continue
-        while slot > 0 and nb_d2[slot - 1] > d2:
-            nb_d2[slot] = nb_d2[slot - 1]
-            nb_idx[slot] = nb_idx[slot - 1]
+        order_d2[q] = dx * dx + dy * dy
+    for q in range(1, order.shape[0]):
+        d2 = order_d2[q]
+        j = order[q]
+        slot = q
+        while slot > 0 and (order_d2[slot - 1] > d2 or (order_d2[slot - 1] == d2 and order[slot - 1] > j)):
+            order_d2[slot] = order_d2[slot - 1]
+            order[slot] = order[slot - 1]
             slot -= 1
-        nb_d2[slot] = d2
-        nb_idx[slot] = j
-    return n
+        order_d2[slot] = d2
+        order[slot] = j
+    return k
 
 
 @njit(cache=True)
-def decide_and_move(i, a, k, v_max, snap, nb_idx, nb_d2, nb_x, nb_y, p, key, t):
+def decide_and_move(i, a, k, v_max, snap, order, order_d2, nb_x, nb_y, p, key, t):
     """Phases C and D for agent i, reading neighbours from the snapshot arrays."""
     snap_x, snap_y, snap_hs, snap_sx, snap_sy, snap_st = snap
-    n = nearest_neighbours(i, snap_x, snap_y, k, nb_idx, nb_d2)
+    n = nearest_neighbours(i, snap_x, snap_y, k, order, order_d2)
     # C.2: one-hop sharing of neighbours' own sightings.
     found = False
     newest_t = 0
     newest_x = newest_y = 0.0
     for q in range(n):
-        j = nb_idx[q]
+        j = order[q]
         nb_x[q] = snap_x[j]
         nb_y[q] = snap_y[j]
         if snap_hs[j] and (not found or snap_st[j] > newest_t):
@@ -331,9 +330,12 @@ def decide_and_move(i, a, k, v_max, snap, nb_idx, nb_d2, nb_x, nb_y, p, key, t):
 
 
 @njit(cache=True)
-def step_replica(agents, targets, agent_k, agent_vmax, p, key, t, work):
-    """One whole step of one replica; returns (#targets covered, #agents tracking as recorded)."""
-    snap_x, snap_y, snap_hs, snap_sx, snap_sy, snap_st, nb_idx, nb_d2, nb_x, nb_y, tx0, ty0, ox, oy = work
+def step_replica(agents, targets, order, agent_k, agent_vmax, p, key, t, work):
+    """One whole step of one replica; returns (#targets covered, #agents tracking as recorded).
+
+    `order[i]` holds the other agents sorted by distance from agent i (kept from step to step).
+    """
+    snap_x, snap_y, snap_hs, snap_sx, snap_sy, snap_st, order_d2, nb_x, nb_y, tx0, ty0, ox, oy = work
     covered = step_targets(agents, targets, p, key, t, nb_x, nb_y, tx0, ty0, ox, oy)
     tracking = perceive_all(agents, targets, p, t)
     n_agents = agents.shape[0]
@@ -347,7 +349,7 @@ def step_replica(agents, targets, agent_k, agent_vmax, p, key, t, work):
     snap = (snap_x, snap_y, snap_hs, snap_sx, snap_sy, snap_st)
     for i in range(n_agents):
         a = agents[i]
-        decide_and_move(i, a, agent_k[i], agent_vmax[i], snap, nb_idx, nb_d2, nb_x, nb_y, p, key, t)
+        decide_and_move(i, a, agent_k[i], agent_vmax[i], snap, order[i], order_d2, nb_x, nb_y, p, key, t)
         if p.sequential:
             snap_x[i] = a.x
             snap_y[i] = a.y
@@ -360,13 +362,13 @@ def make_work(n_agents, n_targets):
     n = max(n_agents, 1)
     return (
         np.empty(n), np.empty(n), np.empty(n, np.bool_), np.empty(n), np.empty(n), np.empty(n, np.int64),
-        np.empty(n, np.int64), np.empty(n), np.empty(n), np.empty(n),
+        np.empty(n), np.empty(n), np.empty(n),
         np.empty(n_targets), np.empty(n_targets), np.empty(n_targets), np.empty(n_targets),
     )  # fmt: skip
 
 
 @njit(cache=True, parallel=True)
-def advance(agents, targets, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered, win_tracking):
+def advance(agents, targets, order, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered, win_tracking):
     """Run steps t0+1 .. t0+steps of every replica, adding counts into the window series.
 
     `params` is a one-element PARAMS_DTYPE array (a bare record cannot enter a parallel loop).
@@ -376,7 +378,7 @@ def advance(agents, targets, agent_k, agent_vmax, params, keys, t0, steps, windo
         work = make_work(agents.shape[1], targets.shape[1])
         for s in range(steps):
             t = t0 + 1 + s
-            covered, tracking = step_replica(agents[r], targets[r], agent_k, agent_vmax, p, keys[r], t, work)
+            covered, tracking = step_replica(agents[r], targets[r], order[r], agent_k, agent_vmax, p, keys[r], t, work)
             w = (t - 1) // window
             win_covered[r, w] += covered
             win_tracking[r, w] += tracking
