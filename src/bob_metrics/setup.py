@@ -17,5 +17,5 @@ setup(
     ],
     install_requires=["setuptools"],
     zip_safe=False,
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["bob-metrics = bob_metrics.node:main"]},
 )

@@ -20,5 +20,12 @@ setup(
     ],
     install_requires=["setuptools"],
     zip_safe=False,
-    entry_points={"console_scripts": ["bob-sim = bob_sim.cli:main"]},
+    entry_points={
+        "console_scripts": [
+            "bob-sim = bob_sim.cli:main",
+            "bob-fleet = bob_sim.ros.orchestrator:main",
+            "bob-world = bob_sim.ros.world_node:main",
+            "bob-agent-host = bob_sim.ros.agent_host:main",
+        ]
+    },
 )

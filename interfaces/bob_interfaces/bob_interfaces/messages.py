@@ -1,0 +1,171 @@
+"""Conversions between messages and model values, with validation of everything that arrives.
+
+A malformed message (wrong shape, non-finite number, bad stamp) raises MessageError naming the
+reason; nodes drop it and count the reason, and never crash on it.
+"""
+
+import math
+from array import array
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TwistStamped
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt32MultiArray
+
+from bob_interfaces.topics import BEACON_FIELDS, FRAME
+
+NS_PER_S = 1_000_000_000
+FIELDS = len(BEACON_FIELDS)
+
+
+class MessageError(ValueError):
+    """A message that cannot be used; `reason` is a short counter key."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__(reason)
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class BeaconRow:
+    """One buoy's broadcast: position, own sighting (or none), and the mode it recorded this step."""
+
+    sender: int
+    step: int
+    x: float
+    y: float
+    sighting: tuple[float, float, int] | None
+    tracking: bool
+
+
+class StepClock:
+    """Step t <-> ROS time t * seconds_per_step, exact for whole nanoseconds per step."""
+
+    def __init__(self, seconds_per_step: float) -> None:
+        self.ns_per_step = round(seconds_per_step * NS_PER_S)
+        if self.ns_per_step <= 0:
+            raise ValueError("seconds_per_step must be at least 1 ns")
+
+    def stamp(self, step: int) -> Time:
+        ns = step * self.ns_per_step
+        return Time(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
+
+    def step_of(self, stamp: Time) -> int:
+        ns = stamp.sec * NS_PER_S + stamp.nanosec
+        if ns < 0 or ns % self.ns_per_step:
+            raise MessageError("stamp_not_on_a_step")
+        return ns // self.ns_per_step
+
+    def step_at(self, ns: int) -> int:
+        """The step a clock reading (ns) falls in."""
+        return ns // self.ns_per_step
+
+
+def _finite(*values: float) -> None:
+    if not all(math.isfinite(v) for v in values):
+        raise MessageError("non_finite")
+
+
+def pose_stamped(x: float, y: float, stamp: Time) -> PoseStamped:
+    msg = PoseStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = FRAME
+    msg.pose.position.x = x
+    msg.pose.position.y = y
+    msg.pose.orientation.w = 1.0
+    return msg
+
+
+def read_pose(msg: PoseStamped, clock: StepClock, scale: float = 1.0) -> tuple[int, float, float]:
+    """(step, x, y) in model units (positions divided by metres per unit)."""
+    x, y = msg.pose.position.x, msg.pose.position.y
+    _finite(x, y)
+    return clock.step_of(msg.header.stamp), x / scale, y / scale
+
+
+def pose_array(points: Sequence[tuple[float, float]], stamp: Time) -> PoseArray:
+    msg = PoseArray()
+    msg.header.stamp = stamp
+    msg.header.frame_id = FRAME
+    msg.poses = [Pose(position=Point(x=float(x), y=float(y))) for x, y in points]
+    for pose in msg.poses:
+        pose.orientation.w = 1.0
+    return msg
+
+
+def read_pose_array(msg: PoseArray, clock: StepClock, scale: float = 1.0) -> tuple[int, list[tuple[float, float]]]:
+    points = [(p.position.x, p.position.y) for p in msg.poses]
+    for x, y in points:
+        _finite(x, y)
+    return clock.step_of(msg.header.stamp), [(x / scale, y / scale) for x, y in points]
+
+
+def twist_stamped(vx: float, vy: float, stamp: Time) -> TwistStamped:
+    msg = TwistStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = FRAME
+    msg.twist.linear.x = vx
+    msg.twist.linear.y = vy
+    return msg
+
+
+def read_twist(msg: TwistStamped, clock: StepClock) -> tuple[int, float, float]:
+    vx, vy = msg.twist.linear.x, msg.twist.linear.y
+    _finite(vx, vy)
+    return clock.step_of(msg.header.stamp), vx, vy
+
+
+def beacon_values(row: BeaconRow) -> list[float]:
+    has = row.sighting is not None
+    sx, sy, st = row.sighting if has else (0.0, 0.0, 0)
+    return [row.sender, row.step, row.x, row.y, float(has), sx, sy, st, float(row.tracking)]
+
+
+def beacon_rows_message(rows: Sequence[Sequence[float]]) -> Float64MultiArray:
+    """A beacon (one row) or an inbox (many rows) as a labelled 2-D Float64MultiArray."""
+    msg = Float64MultiArray()
+    msg.layout.dim = [
+        MultiArrayDimension(label="beacon", size=len(rows), stride=len(rows) * FIELDS),
+        MultiArrayDimension(label=",".join(BEACON_FIELDS), size=FIELDS, stride=FIELDS),
+    ]
+    data = array("d")
+    for row in rows:
+        data.extend(row)
+    msg.data = data
+    return msg
+
+
+def read_beacon_rows(msg: Float64MultiArray) -> list[BeaconRow]:
+    """The rows of a beacon or inbox message; any malformed row rejects the whole message."""
+    data = msg.data
+    if len(data) % FIELDS:
+        raise MessageError("bad_shape")
+    rows = []
+    for start in range(0, len(data), FIELDS):
+        sender, step, x, y, has, sx, sy, st, mode = data[start : start + FIELDS]
+        _finite(sender, step, x, y, has, sx, sy, st, mode)
+        if sender < 0 or step < 0 or not float(sender).is_integer() or not float(step).is_integer():
+            raise MessageError("bad_id_or_step")
+        sighting = None
+        if has:
+            if st < 0 or not float(st).is_integer():
+                raise MessageError("bad_sighting_step")
+            sighting = (sx, sy, int(st))
+        rows.append(BeaconRow(int(sender), int(step), x, y, sighting, bool(mode)))
+    return rows
+
+
+def modes_message(step: int, modes: Sequence[int]) -> UInt32MultiArray:
+    """/swarm/modes: data = [step, mode of buoy 0, ..., mode of buoy N-1] (0 search, 1 track, 255 dead)."""
+    msg = UInt32MultiArray()
+    size = len(modes) + 1
+    msg.layout.dim = [MultiArrayDimension(label="step,buoy_modes", size=size, stride=size)]
+    msg.data = array("I", [step, *modes])
+    return msg
+
+
+def read_modes(msg: UInt32MultiArray) -> tuple[int, list[int]]:
+    if len(msg.data) < 1:
+        raise MessageError("bad_shape")
+    return int(msg.data[0]), [int(m) for m in msg.data[1:]]

@@ -1,0 +1,52 @@
+"""The topic contract: names, QoS profiles and the layout of array-encoded messages.
+
+Per-buoy topics are relative names (nodes run in namespace /bob_<i>); targets in /target_<m>.
+See interfaces/bob_interfaces/TOPICS.md for types, publishers, subscribers and rates.
+"""
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+# per buoy (relative to /bob_<i>)
+POSE = "pose"
+DETECTIONS = "detections"
+BEACON = "beacon"
+INBOX = "inbox"
+CMD_VEL = "cmd_vel"
+MODE = "mode"
+# per target (relative to /target_<m>)
+TARGET_POSE = "pose"
+TARGET_CONTACTS = "contacts"
+TARGET_OTHERS = "others"
+TARGET_CMD_VEL = "cmd_vel"
+# fleet-wide
+CLOCK = "/clock"
+SWARM_AGENTS = "/swarm/agents"
+SWARM_TARGETS = "/swarm/targets"
+SWARM_MODES = "/swarm/modes"
+METRICS_XI = "/metrics/xi"
+METRICS_THETA = "/metrics/theta"
+FRAME = "map"
+
+
+def buoy_namespace(index: int) -> str:
+    return f"/bob_{index}"
+
+
+def target_namespace(index: int) -> str:
+    return f"/target_{index}"
+
+
+# Every per-step topic: reliable, volatile, keep_last 10 (a lockstep step never has more in flight).
+STEP_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)  # fmt: skip
+# The mode is published on change and latched, so a late `ros2 topic echo` sees the current one.
+LATCHED_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)  # fmt: skip
+
+# Beacon rows (std_msgs/Float64MultiArray, one row per beacon; an inbox holds many rows).
+BEACON_FIELDS = ("sender", "step", "x", "y", "has_sighting", "sighting_x", "sighting_y", "sighting_step", "mode")
+SEARCH, TRACK, DEAD = 0, 1, 255

@@ -1,0 +1,1 @@
+"""The ROS side of the simulator: the world node (with the link layer), agent hosting, the fleet orchestrator."""

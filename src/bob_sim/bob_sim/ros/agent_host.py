@@ -1,0 +1,38 @@
+"""Host several agent nodes in one process (simulation only; a buoy runs one agent alone).
+
+Fewer processes mean fewer DDS participants: measured here, grouping agents per process makes
+discovery fast and reliable at 50 buoys and more, and lowers CPU per agent.
+
+    python -m bob_sim.ros.agent_host --ids 0,1,2 --ros-args --params-file params.yaml
+"""
+
+import argparse
+import sys
+
+import rclpy
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.utilities import remove_ros_args
+
+from bob_agent.node import AgentNode
+from bob_interfaces import spinning, topics
+from bob_interfaces.validation import ParameterError
+
+
+def main(args: list[str] | None = None) -> int:
+    argv = sys.argv if args is None else args
+    parser = argparse.ArgumentParser(prog="bob-agent-host")
+    parser.add_argument("--ids", required=True, help="comma-separated buoy indices, e.g. 0,1,2")
+    ids = [int(i) for i in parser.parse_args(remove_ros_args(argv)[1:]).ids.split(",")]
+    flag = spinning.init(argv)
+    try:
+        nodes = [AgentNode(namespace=topics.buoy_namespace(i)) for i in ids]
+    except (InvalidParameterValueException, ParameterError) as error:
+        print(f"bob-agent-host: parameter rejected: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    spinning.spin(nodes, flag)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,78 @@
+"""Child processes of a fleet run: each in its own process group, stopped by group, never by name."""
+
+import contextlib
+import os
+import queue
+import signal
+import subprocess
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+@dataclass
+class Child:
+    """A spawned node process; its stdout JSON lines (if piped) go to the shared queue."""
+
+    name: str
+    process: subprocess.Popen
+    log: Path
+    ids: list[int] = field(default_factory=list)
+
+    @property
+    def pid(self) -> int:
+        return self.process.pid
+
+    def alive(self) -> bool:
+        return self.process.poll() is None
+
+
+def spawn(name: str, command: list[str], env: dict[str, str], log_dir: Path, events: queue.Queue | None) -> Child:
+    """Start `command` in a new session (its own process group); stderr (and stdout unless piped) to a log."""
+    log_dir.mkdir(parents=True, exist_ok=True)
+    log = log_dir / f"{name}.log"
+    log_file = open(log, "w")  # noqa: SIM115 - the child writes to it for its lifetime
+    process = subprocess.Popen(
+        command,
+        env=env,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE if events is not None else log_file,
+        stderr=log_file,
+        start_new_session=True,
+        text=True,
+    )
+    log_file.close()
+    child = Child(name, process, log)
+    if events is not None:
+        threading.Thread(target=_forward, args=(child, events), daemon=True).start()
+    return child
+
+
+def _forward(child: Child, events: queue.Queue) -> None:
+    for line in child.process.stdout:
+        events.put((child.name, line.rstrip("\n")))
+    events.put((child.name, None))
+
+
+def stop_all(children: list[Child], grace: float = 8.0) -> list[str]:
+    """SIGTERM every child's process group, SIGKILL what is left after `grace` s; the names killed."""
+    for child in children:
+        if child.process.poll() is None:
+            _signal_group(child, signal.SIGTERM)
+    deadline = time.monotonic() + grace
+    for child in children:
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            child.process.wait(timeout=max(0.0, deadline - time.monotonic()))
+    killed = []
+    for child in children:
+        if child.process.poll() is None:  # not reaped, so its pid (= group id) cannot have been reused
+            killed.append(child.name)
+            _signal_group(child, signal.SIGKILL)
+            child.process.wait()
+    return killed
+
+
+def _signal_group(child: Child, sig: int) -> None:
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(child.pid, sig)
