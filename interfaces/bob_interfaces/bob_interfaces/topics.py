@@ -50,3 +50,30 @@ LATCHED_QOS = QoSProfile(
 # Beacon rows (std_msgs/Float64MultiArray, one row per beacon; an inbox holds many rows).
 BEACON_FIELDS = ("sender", "step", "x", "y", "has_sighting", "sighting_x", "sighting_y", "sighting_step", "mode")
 SEARCH, TRACK, DEAD = 0, 1, 255
+
+
+def contract(agents: int, targets: int) -> dict[str, tuple[str, QoSProfile]]:
+    """Every topic of a fleet with its type and QoS: what `ros2 topic list -t` shows (less rosout)."""
+    fleet = {
+        CLOCK: ("rosgraph_msgs/msg/Clock", STEP_QOS),
+        SWARM_AGENTS: ("geometry_msgs/msg/PoseArray", STEP_QOS),
+        SWARM_TARGETS: ("geometry_msgs/msg/PoseArray", STEP_QOS),
+        SWARM_MODES: ("std_msgs/msg/UInt32MultiArray", STEP_QOS),
+        METRICS_XI: ("std_msgs/msg/Float64", STEP_QOS),
+        METRICS_THETA: ("std_msgs/msg/Float64", STEP_QOS),
+    }
+    for i in range(agents):
+        ns = buoy_namespace(i)
+        fleet[f"{ns}/{POSE}"] = ("geometry_msgs/msg/PoseStamped", STEP_QOS)
+        fleet[f"{ns}/{DETECTIONS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
+        fleet[f"{ns}/{BEACON}"] = ("std_msgs/msg/Float64MultiArray", STEP_QOS)
+        fleet[f"{ns}/{INBOX}"] = ("std_msgs/msg/Float64MultiArray", STEP_QOS)
+        fleet[f"{ns}/{CMD_VEL}"] = ("geometry_msgs/msg/TwistStamped", STEP_QOS)
+        fleet[f"{ns}/{MODE}"] = ("std_msgs/msg/UInt8", LATCHED_QOS)
+    for m in range(targets):
+        ns = target_namespace(m)
+        fleet[f"{ns}/{TARGET_POSE}"] = ("geometry_msgs/msg/PoseStamped", STEP_QOS)
+        fleet[f"{ns}/{TARGET_CONTACTS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
+        fleet[f"{ns}/{TARGET_OTHERS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
+        fleet[f"{ns}/{TARGET_CMD_VEL}"] = ("geometry_msgs/msg/TwistStamped", STEP_QOS)
+    return fleet

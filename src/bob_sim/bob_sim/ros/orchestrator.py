@@ -214,16 +214,28 @@ class FleetRun:
             self.metrics_progress = event
         elif kind == "dead":
             self.dead.append({"node": event["node"], "step": event["step"]})
-        elif kind == "ready" and not self.args.json:
-            print(
-                f"bob-fleet: all {len(self.children)} processes ready after {event['startup_s']:.1f} s", file=sys.stderr
-            )
+        elif kind == "ready":
+            self.announce(event["startup_s"])
         elif kind == "startup_failed":
             self.failure = f"nodes not ready in time: {', '.join(event['missing']) or 'endpoints not matched'}"
         elif kind == "done":
             self.world_done = {**event, "_at": time.monotonic()}
         elif kind == "metrics_done":
             self.metrics_done = event
+
+    def announce(self, startup_s: float) -> None:
+        """Write fleet.json (domain, processes, how to watch) and tell the user the fleet is up."""
+        watch = f"ROS_DOMAIN_ID={self.domain_id} FASTDDS_BUILTIN_TRANSPORTS=SHM ros2 topic echo /bob_0/beacon"
+        info = {
+            "domain_id": self.domain_id,
+            "startup_s": startup_s,
+            "watch": watch,
+            "processes": {child.name: {"pid": child.pid, "buoys": child.ids} for child in self.children},
+        }
+        (self.dir / "fleet.json").write_text(json.dumps(info, indent=2) + "\n")
+        if not self.args.json:
+            print(f"bob-fleet: {len(self.children)} processes ready after {startup_s:.1f} s "
+                  f"in {self.dir}; watch with:\n  {watch}", file=sys.stderr)  # fmt: skip
 
     def show_progress(self) -> None:
         if self.args.json:
@@ -239,6 +251,7 @@ class FleetRun:
         print(line, end=end, file=sys.stderr, flush=True)
 
     def finish_children(self) -> None:
+        self.cpu = {child.name: child.cpu_seconds() for child in self.children}
         killed = stop_all(self.children)
         if killed and not self.args.json:
             print(f"bob-fleet: killed after the grace period: {', '.join(killed)}", file=sys.stderr)
@@ -269,10 +282,23 @@ class FleetRun:
             "run_dir": str(self.dir),
             "series": metrics.get("series"),
         }
+        record["cpu_s"] = self.cpu_summary()
         for key in ("requested_rate", "max_lateness_s", "mean_lateness_s"):
             if key in world:
                 record[key] = world[key]
         return record
+
+    def cpu_summary(self) -> dict:
+        """CPU seconds of the world, the metrics node, the targets and the agents (also per agent node)."""
+        cpu = {name: value or 0.0 for name, value in getattr(self, "cpu", {}).items()}
+        agents = sum(value for name, value in cpu.items() if name.startswith(("bob_", "agents_")))
+        return {
+            "world": cpu.get("world", 0.0),
+            "metrics": cpu.get("metrics", 0.0),
+            "targets": sum(value for name, value in cpu.items() if name.startswith("target_")),
+            "agents": agents,
+            "per_agent_node": agents / self.scenario.agents,
+        }
 
     def print_summary(self, result: dict) -> None:
         print(file=sys.stderr)

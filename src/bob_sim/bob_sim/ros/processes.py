@@ -27,6 +27,14 @@ class Child:
     def alive(self) -> bool:
         return self.process.poll() is None
 
+    def cpu_seconds(self) -> float | None:
+        """User + system CPU time so far, from /proc (None once the process is gone)."""
+        try:
+            fields = Path(f"/proc/{self.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            return None
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
 
 def spawn(name: str, command: list[str], env: dict[str, str], log_dir: Path, events: queue.Queue | None) -> Child:
     """Start `command` in a new session (its own process group); stderr (and stdout unless piped) to a log."""

@@ -95,7 +95,9 @@ class WorldNode(Node):
         self.started = time.monotonic()
         self.first_step_at = 0.0
         self.last_progress = 0.0
-        self.lateness: list[float] = []
+        self.lateness: list[float] = []  # realtime: how late each tick fired (s)
+        self.tick_origin = 0.0
+        self.ticks = 0
         self.finished = False
         self._make_endpoints()
         self.create_timer(0.05, self.on_watchdog)
@@ -232,16 +234,18 @@ class WorldNode(Node):
     # ---- realtime ----
 
     def on_tick(self) -> None:
-        if self.t >= self.scenario.run.steps:
-            return self._finish()
+        """One realtime tick: finish the current step with the commands held, then start the next."""
         now = time.monotonic()
-        self.lateness.append(now - (self.first_step_at + self.t / self.rate) if self.t else 0.0)
+        self.ticks += 1
+        self.lateness.append(now - (self.tick_origin + self.ticks / self.rate))
         self._expire_silent(now)
         if self.t:
             self._move(self.targets, self.arena / 2.0)
             self._move(self.agents, self.bound)
             self._end_step()
-        self._publish_link_layer()
+            self._publish_link_layer()
+        if self.t >= self.scenario.run.steps:
+            return self._finish()
         self._start_step()
         self._publish_agent_inputs()
 
@@ -326,7 +330,7 @@ class WorldNode(Node):
                 emit("ready", startup_s=now - self.started)
                 self.phase = "running"
                 if self.mode == "realtime":
-                    self.first_step_at = now
+                    self.tick_origin = now
                     self.create_timer(1.0 / self.rate, self.on_tick)
                 else:
                     self._start_step()
