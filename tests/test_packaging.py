@@ -68,6 +68,27 @@ def test_installed_entry_point_runs_from_the_install_space(built_workspace: Path
     assert '"steps": 50' in record
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("package", "command", "args", "status", "expect"),
+    [
+        ("bob_sim", "bob-fleet", ["--help"], 0, "--agents-per-process"),
+        ("bob_sim", "bob-world", ["--ros-args", "-p", "mode:=bogus"], 2, "mode"),
+        ("bob_agent", "bob-agent", ["--ros-args", "-r", "__ns:=/bob_0", "-p", "k:=0"], 2, "k"),
+        ("bob_target", "bob-target", ["--ros-args", "-p", "policy:=hide"], 2, "policy"),
+        ("bob_metrics", "bob-metrics", ["--ros-args", "-p", "targets:=0"], 2, "targets"),
+    ],
+)
+def test_installed_node_entry_points_start(built_workspace: Path, package, command, args, status, expect) -> None:
+    script = f"source install/setup.bash && install/{package}/lib/{package}/{command} {' '.join(args)}"
+    env = {"PATH": f"{VENV_BIN}:/usr/bin:/bin", "HOME": str(built_workspace)}
+    done = subprocess.run(
+        ["bash", "-c", script], cwd=built_workspace, env=env, capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == status, done.stderr[-2000:]
+    assert expect in done.stdout + done.stderr
+
+
 def test_bob_sim_console_command_is_installed_in_the_venv() -> None:
     done = subprocess.run([str(VENV_BIN / "bob-sim"), "run", "--help"], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0 and "--scenario" in done.stdout and "--replicas" in done.stdout

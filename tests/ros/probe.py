@@ -48,6 +48,10 @@ def main() -> None:
         if all(name in seen for name in expected):
             break
         rclpy.spin_once(node, timeout_sec=0.2)
+    while time.monotonic() < deadline and any(
+        "_NODE_NAME_UNKNOWN_" in info.node_name for name in expected for info in node.get_publishers_info_by_topic(name)
+    ):
+        rclpy.spin_once(node, timeout_sec=0.2)  # node names arrive after the endpoints
     report = {"topics": seen, "qos": {}, "messages": {}}
     for name in expected:
         infos = node.get_publishers_info_by_topic(name) if name in seen else []

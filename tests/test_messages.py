@@ -1,0 +1,72 @@
+"""Message conversions of the topic contract: round trips, exact step stamps, and rejection reasons."""
+
+import math
+
+import pytest
+from std_msgs.msg import Float64MultiArray
+
+from bob_interfaces import messages, topics
+
+
+def test_step_stamps_are_exact_and_reject_off_step_times() -> None:
+    clock = messages.StepClock(0.1)
+    for step in (0, 1, 7, 123_456_789):
+        assert clock.step_of(clock.stamp(step)) == step
+    stamp = clock.stamp(3)
+    stamp.nanosec += 1
+    with pytest.raises(messages.MessageError, match="stamp_not_on_a_step"):
+        clock.step_of(stamp)
+
+
+def test_pose_and_twist_round_trip_bit_for_bit() -> None:
+    clock = messages.StepClock(1.0)
+    x, y = 0.1 + 0.2, -1 / 3
+    assert messages.read_pose(messages.pose_stamped(x, y, clock.stamp(5)), clock) == (5, x, y)
+    assert messages.read_twist(messages.twist_stamped(x, y, clock.stamp(6)), clock) == (6, x, y)
+    step, points = messages.read_pose_array(messages.pose_array([(x, y), (y, x)], clock.stamp(2)), clock)
+    assert step == 2 and points == [(x, y), (y, x)]
+
+
+def test_beacon_rows_round_trip() -> None:
+    rows = [
+        messages.BeaconRow(3, 10, 1.5, -2.25, (0.5, 0.75, 9), True),
+        messages.BeaconRow(4, 10, -0.1, 0.2, None, False),
+    ]
+    msg = messages.beacon_rows_message([messages.beacon_values(r) for r in rows])
+    assert msg.layout.dim[0].size == 2 and msg.layout.dim[1].label == ",".join(topics.BEACON_FIELDS)
+    assert messages.read_beacon_rows(msg) == rows
+
+
+@pytest.mark.parametrize(
+    ("data", "reason"),
+    [
+        ([1.0, 2.0, 3.0], "bad_shape"),
+        ([0, 1, math.nan, 0, 0, 0, 0, 0, 0], "non_finite"),
+        ([0, 1, 0, math.inf, 0, 0, 0, 0, 0], "non_finite"),
+        ([-1, 1, 0, 0, 0, 0, 0, 0, 0], "bad_id_or_step"),
+        ([0.5, 1, 0, 0, 0, 0, 0, 0, 0], "bad_id_or_step"),
+        ([0, 1, 0, 0, 1, 0, 0, -3, 0], "bad_sighting_step"),
+    ],
+)
+def test_malformed_beacons_are_rejected_with_a_reason(data, reason) -> None:
+    with pytest.raises(messages.MessageError) as caught:
+        messages.read_beacon_rows(Float64MultiArray(data=[float(v) for v in data]))
+    assert caught.value.reason == reason
+
+
+def test_non_finite_poses_and_commands_are_rejected() -> None:
+    clock = messages.StepClock(1.0)
+    with pytest.raises(messages.MessageError, match="non_finite"):
+        messages.read_pose(messages.pose_stamped(math.nan, 0.0, clock.stamp(1)), clock)
+    with pytest.raises(messages.MessageError, match="non_finite"):
+        messages.read_twist(messages.twist_stamped(0.0, -math.inf, clock.stamp(1)), clock)
+
+
+def test_modes_message_carries_its_step() -> None:
+    assert messages.read_modes(messages.modes_message(12, [0, 1, 255])) == (12, [0, 1, 255])
+
+
+def test_the_contract_names_every_per_buoy_topic() -> None:
+    contract = topics.contract(2, 1)
+    assert "/bob_1/beacon" in contract and "/target_0/cmd_vel" in contract and "/clock" in contract
+    assert len(contract) == 6 + 6 * 2 + 4 * 1
