@@ -6,4 +6,4 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
 cd "$root"
 exec .venv/bin/bob-fleet --scenario evasive --agents 50 --fast 15 --targets 1 --steps 3000 \
-  --mode lockstep --agents-per-process 10 --out "results/fleet-$(date +%Y%m%d-%H%M%S)" "$@"
+  --mode lockstep --out "results/fleet-$(date +%Y%m%d-%H%M%S)" "$@"

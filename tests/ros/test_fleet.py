@@ -36,17 +36,19 @@ def test_lockstep_trajectory_equals_the_batch_simulator(tmp_path: Path) -> None:
     assert 0 < result["xi"] < 1 and 0 < result["theta"] < 1  # the run did track: the comparison bites
 
 
-def test_fifty_buoys_one_process_each(tmp_path: Path) -> None:
-    result = run_fleet(tmp_path / "run", "--fast", "15", "--steps", "60", "--seed", "2")
-    assert result["ok"] and result["processes"] == 50 + 3 and result["agents_per_process"] == 1
-    reference = batch_result({"fast": 15, "steps": 60, "seed": 2})
+@pytest.mark.parametrize(("agents", "fast"), [(50, 15), (100, 30)])
+def test_the_fleet_sizes_we_ship_run_grouped_and_equal_the_batch_simulator(tmp_path: Path, agents, fast) -> None:
+    result = run_fleet(tmp_path / "run", "--agents", str(agents), "--fast", str(fast), "--steps", "60", "--seed", "2")
+    assert result["ok"] and result["agents_per_process"] == 10 and result["processes"] == agents // 10 + 3
+    reference = batch_result({"agents": agents, "fast": fast, "steps": 60, "seed": 2})
     assert result["xi"] == reference.xi_per_replica()[0] and result["theta"] == reference.theta_per_replica()[0]
 
 
-def test_eighty_buoys_are_grouped_into_fewer_processes(tmp_path: Path) -> None:
-    result = run_fleet(tmp_path / "run", "--agents", "80", "--fast", "20", "--steps", "60", "--seed", "4")
-    assert result["ok"] and result["agents_per_process"] == 2 and result["processes"] == 40 + 3
-    reference = batch_result({"agents": 80, "fast": 20, "steps": 60, "seed": 4})
+def test_twenty_five_buoys_one_process_each(tmp_path: Path) -> None:
+    args = ["--agents", "25", "--fast", "8", "--steps", "60", "--seed", "6", "--agents-per-process", "1"]
+    result = run_fleet(tmp_path / "run", *args)
+    assert result["ok"] and result["processes"] == 25 + 3 and result["agents_per_process"] == 1
+    reference = batch_result({"agents": 25, "fast": 8, "steps": 60, "seed": 6})
     assert result["xi"] == reference.xi_per_replica()[0] and result["theta"] == reference.theta_per_replica()[0]
 
 
@@ -78,7 +80,7 @@ def test_handshake_waits_for_a_late_node(tmp_path: Path) -> None:
 
 def test_an_agent_killed_mid_run_is_declared_dead_and_the_run_completes(tmp_path: Path) -> None:
     run_dir = tmp_path / "run"
-    fleet = start_fleet(run_dir, "--agents", "6", "--k", "2", "--arena", "8", "--steps", "1500", "--timeout", "1")
+    fleet = start_fleet(run_dir, "--agents", "6", "--k", "2", "--arena", "8", "--steps", "1500", "--timeout", "2")
     info = wait_for_json(run_dir / "fleet.json")
     time.sleep(1.0)
     os.kill(info["processes"]["bob_2"]["pid"], signal.SIGKILL)

@@ -26,7 +26,11 @@ from bob_sim.scenario import Scenario
 from bob_sim.version import code_version
 
 DEFAULT_STEPS = 2000
-MAX_PROCESSES = 50  # measured here: Fast DDS discovery over SHM failed beyond about 75 participants
+# Measured here (README, "The fleet"): with one process per buoy, 50 buoys took 12 s to discover each
+# other and in about one run in three a pair never matched; 10 agent nodes per process discovered in
+# about 1 s every time and ran 45% faster. So small fleets get a process per buoy, larger ones groups.
+SOLO_UP_TO = 10
+GROUP_SIZE = 10
 
 
 class Stop(Exception):
@@ -42,7 +46,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--timeout", type=float, default=5.0, metavar="S", help="silence before a node is dead")
     parser.add_argument(
         "--agents-per-process", type=int, default=0, metavar="M",
-        help=f"agent nodes hosted per process (default: 1, or grouped to stay within {MAX_PROCESSES} processes)",
+        help=f"agent nodes per process (default: 1 up to {SOLO_UP_TO} buoys, else {GROUP_SIZE})",
     )  # fmt: skip
     parser.add_argument("--record-trajectory", action="store_true", help="save every step's positions")
     parser.add_argument("--out", type=Path, metavar="DIR", help="run directory (default: results/fleet-<time>)")
@@ -77,7 +81,7 @@ class FleetRun:
         self.scenario, self.args, self.domain_id = scenario, args, domain_id
         stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
         self.dir = (args.out or Path("results") / f"fleet-{stamp}-d{domain_id}").resolve()
-        per = args.agents_per_process or max(1, math.ceil(scenario.agents / MAX_PROCESSES))
+        per = args.agents_per_process or (1 if scenario.agents <= SOLO_UP_TO else GROUP_SIZE)
         self.groups = [list(range(s, min(s + per, scenario.agents))) for s in range(0, scenario.agents, per)]
         self.events: queue.Queue = queue.Queue()
         self.children: list[Child] = []
@@ -185,7 +189,9 @@ class FleetRun:
                 self.handle(name, line)
             except queue.Empty:
                 pass
-            if self.world_done is not None and (self.metrics_done is not None or not metrics.alive()):
+            if self.world_done is not None and (
+                self.metrics_done is not None or not metrics.alive() or not self.world_done.get("ok")
+            ):
                 return
             if self.world_done is not None and time.monotonic() - self.world_done["_at"] > 15.0:
                 self.failure = "metrics node did not finish after the world"
@@ -196,7 +202,7 @@ class FleetRun:
             if not metrics.alive() and self.metrics_done is None and self.events.empty():
                 self.failure = f"metrics process exited with status {metrics.process.returncode} (see {metrics.log})"
                 return
-            if time.monotonic() - last_line > 0.5:
+            if time.monotonic() - last_line > (0.5 if sys.stderr.isatty() else 10.0):
                 last_line = time.monotonic()
                 self.show_progress()
 
@@ -217,7 +223,8 @@ class FleetRun:
         elif kind == "ready":
             self.announce(event["startup_s"])
         elif kind == "startup_failed":
-            self.failure = f"nodes not ready in time: {', '.join(event['missing']) or 'endpoints not matched'}"
+            missing = event["missing"] or [f"subscribers of {t}" for t in event["unmatched"]]
+            self.failure = f"not ready in time: {', '.join(missing[:10])}" + (" ..." if len(missing) > 10 else "")
         elif kind == "done":
             self.world_done = {**event, "_at": time.monotonic()}
         elif kind == "metrics_done":

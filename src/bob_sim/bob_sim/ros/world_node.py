@@ -99,6 +99,8 @@ class WorldNode(Node):
         self.tick_origin = 0.0
         self.ticks = 0
         self.finished = False
+        self.startup_missing: list[str] = []
+        self.startup_unmatched: list[str] = []
         self._make_endpoints()
         self.create_timer(0.05, self.on_watchdog)
 
@@ -138,13 +140,17 @@ class WorldNode(Node):
             )
 
     def _all_matched(self) -> bool:
+        return not self._unmatched()
+
+    def _unmatched(self) -> list[str]:
+        """The topics this node publishes that no subscriber has matched yet."""
         pubs = [
             *self.pose_pubs,
             *self.detection_pubs,
             *self.inbox_pubs,
             *(p for trio in self.target_pubs for p in trio),
         ]
-        return all(p.get_subscription_count() > 0 for p in pubs) and self.modes_pub.get_subscription_count() > 0
+        return [p.topic_name for p in [*pubs, self.modes_pub] if p.get_subscription_count() == 0]
 
     # ---- inputs ----
 
@@ -335,8 +341,9 @@ class WorldNode(Node):
                 else:
                     self._start_step()
             elif now - self.started > self.startup_timeout:
-                missing = [m.name for m in self.agents + self.targets if not m.ready]
-                emit("startup_failed", missing=missing, matched=self._all_matched())
+                self.startup_missing = [m.name for m in self.agents + self.targets if not m.ready]
+                self.startup_unmatched = self._unmatched()
+                emit("startup_failed", missing=self.startup_missing, unmatched=self.startup_unmatched)
                 self._finish(ok=False)
         elif self.phase in ("targets", "perceive", "decide") and now > self.deadline:
             members = self.targets if self.phase == "targets" else self.agents
@@ -368,6 +375,9 @@ class WorldNode(Node):
             "dead_nodes": self.dead,
             "rejected": self.rejected,
         }
+        if self.startup_missing or self.startup_unmatched:
+            record["startup_missing"] = self.startup_missing
+            record["startup_unmatched"] = self.startup_unmatched
         if self.mode == "realtime" and self.lateness:
             record["requested_rate"] = self.rate
             record["max_lateness_s"] = max(self.lateness)
