@@ -8,12 +8,16 @@ a node was seen to hang.
 
 import faulthandler
 import signal
-from collections.abc import Callable, Iterable
+import sys
+from collections.abc import Callable, Iterable, Sequence
 
 import rclpy
+from rclpy.exceptions import InvalidParameterValueException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
+
+from bob_interfaces.validation import ParameterError
 
 TEARDOWN_SECONDS = 5.0
 
@@ -52,3 +56,25 @@ def spin(nodes: Iterable[Node], flag: StopFlag, done: Callable[[], bool] = lambd
             node.destroy_node()
         rclpy.try_shutdown()
         faulthandler.cancel_dump_traceback_later()
+
+
+def run(
+    program: str,
+    make: Callable[[], Sequence[Node]],
+    args: list[str] | None = None,
+    done: Callable[[], bool] = lambda: False,
+    on_exit: Callable[[], None] = lambda: None,
+) -> int:
+    """A node program: init, build the nodes (a rejected parameter exits 2 naming it), spin, clean up."""
+    flag = init(args)
+    try:
+        nodes = make()
+    except (InvalidParameterValueException, ParameterError) as error:
+        print(f"{program}: parameter rejected: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    try:
+        spin(nodes, flag, done)
+    finally:
+        on_exit()
+    return 0

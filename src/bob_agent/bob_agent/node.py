@@ -12,9 +12,7 @@ import re
 import sys
 from dataclasses import replace
 
-import rclpy
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 from std_msgs.msg import Float64MultiArray, UInt8
 
@@ -194,16 +192,7 @@ class AgentNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    flag = spinning.init(args)
-    try:
-        node = AgentNode()
-    except (InvalidParameterValueException, ParameterError) as error:
-        print(f"bob-agent: parameter rejected: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    spinning.spin([node], flag)
-    return 0
-
+    return spinning.run("bob-agent", lambda: [AgentNode()], args)
 
 if __name__ == "__main__":
     sys.exit(main())

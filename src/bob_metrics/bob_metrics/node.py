@@ -11,9 +11,7 @@ import sys
 import time
 from pathlib import Path
 
-import rclpy
 from geometry_msgs.msg import PoseArray
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 from std_msgs.msg import Float64, UInt32MultiArray
 
@@ -119,19 +117,15 @@ class MetricsNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    flag = spinning.init(args)
-    try:
-        node = MetricsNode()
-    except InvalidParameterValueException as error:
-        print(f"bob-metrics: parameter rejected: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        spinning.spin([node], flag, done=lambda: node.finished)
-    finally:
-        node.finish()
-    return 0
+    nodes: list[MetricsNode] = []
 
+    def make() -> list[MetricsNode]:
+        nodes.append(MetricsNode())
+        return nodes
+
+    return spinning.run(
+        "bob-metrics", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish()
+    )
 
 if __name__ == "__main__":
     sys.exit(main())

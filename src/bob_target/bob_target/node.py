@@ -9,16 +9,13 @@ positions (all stamped with the step); the target answers with its velocity on c
 import sys
 from dataclasses import replace
 
-import rclpy
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 
 from bob_interfaces import messages, spinning, topics
 from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
 from bob_interfaces.ros_params import declare, floating, integer
-from bob_interfaces.validation import ParameterError
 from bob_target import policy
 from bob_target.params import TargetParams
 
@@ -102,16 +99,7 @@ class TargetNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    flag = spinning.init(args)
-    try:
-        node = TargetNode()
-    except (InvalidParameterValueException, ParameterError) as error:
-        print(f"bob-target: parameter rejected: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    spinning.spin([node], flag)
-    return 0
-
+    return spinning.run("bob-target", lambda: [TargetNode()], args)
 
 if __name__ == "__main__":
     sys.exit(main())

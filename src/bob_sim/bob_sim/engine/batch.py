@@ -60,11 +60,13 @@ def kernel_params(scenario: Scenario) -> np.ndarray:
 class BatchSimulation:
     """All replicas of one scenario, advanced together; metrics kept as windowed counts."""
 
-    def __init__(self, scenario: Scenario, replicas: int | None = None) -> None:
+    def __init__(self, scenario: Scenario, replicas: int | None = None, first_replica: int = 0) -> None:
+        """Replicas first_replica .. first_replica + replicas - 1 of the scenario (default: all of run.replicas)."""
         self.scenario = scenario
         self.replicas = scenario.run.replicas if replicas is None else replicas
         n, j, arena = scenario.agents, scenario.target_count, scenario.world.arena
-        self.keys = np.array([run_key(scenario.run.seed, r) for r in range(self.replicas)], dtype=np.uint64)
+        numbers = range(first_replica, first_replica + self.replicas)
+        self.keys = np.array([run_key(scenario.run.seed, r) for r in numbers], dtype=np.uint64)
         self.agent_k = np.array([scenario.agent_params(i).k for i in range(n)], dtype=np.int64)
         self.agent_vmax = np.array([scenario.agent_params(i).v_max for i in range(n)], dtype=np.float64)
         self.params = kernel_params(scenario)

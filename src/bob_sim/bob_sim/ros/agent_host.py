@@ -9,13 +9,10 @@ discovery fast and reliable at 50 buoys and more, and lowers CPU per agent.
 import argparse
 import sys
 
-import rclpy
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.utilities import remove_ros_args
 
 from bob_agent.node import AgentNode
 from bob_interfaces import spinning, topics
-from bob_interfaces.validation import ParameterError
 
 
 def main(args: list[str] | None = None) -> int:
@@ -23,15 +20,7 @@ def main(args: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="bob-agent-host")
     parser.add_argument("--ids", required=True, help="comma-separated buoy indices, e.g. 0,1,2")
     ids = [int(i) for i in parser.parse_args(remove_ros_args(argv)[1:]).ids.split(",")]
-    flag = spinning.init(argv)
-    try:
-        nodes = [AgentNode(namespace=topics.buoy_namespace(i)) for i in ids]
-    except (InvalidParameterValueException, ParameterError) as error:
-        print(f"bob-agent-host: parameter rejected: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    spinning.spin(nodes, flag)
-    return 0
+    return spinning.run("bob-agent-host", lambda: [AgentNode(namespace=topics.buoy_namespace(i)) for i in ids], argv)
 
 
 if __name__ == "__main__":

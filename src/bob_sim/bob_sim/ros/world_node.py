@@ -17,9 +17,7 @@ from array import array
 from pathlib import Path
 
 import numpy as np
-import rclpy
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
-from rclpy.exceptions import InvalidParameterValueException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, UInt32MultiArray
@@ -219,7 +217,7 @@ class WorldNode(Node):
             if self.t < self.scenario.run.steps:
                 self._start_step()
             else:
-                self._finish()
+                self.finish()
 
     def _await(self, phase: str, members: list[Member]) -> None:
         self.phase = phase
@@ -251,7 +249,7 @@ class WorldNode(Node):
             self._end_step()
             self._publish_link_layer()
         if self.t >= self.scenario.run.steps:
-            return self._finish()
+            return self.finish()
         self._start_step()
         self._publish_agent_inputs()
 
@@ -344,7 +342,7 @@ class WorldNode(Node):
                 self.startup_missing = [m.name for m in self.agents + self.targets if not m.ready]
                 self.startup_unmatched = self._unmatched()
                 emit("startup_failed", missing=self.startup_missing, unmatched=self.startup_unmatched)
-                self._finish(ok=False)
+                self.finish(ok=False)
         elif self.phase in ("targets", "perceive", "decide") and now > self.deadline:
             members = self.targets if self.phase == "targets" else self.agents
             for index in sorted(self.waiting):
@@ -352,7 +350,7 @@ class WorldNode(Node):
             self.waiting.clear()
             self._advance_phase()
 
-    def _finish(self, ok: bool = True) -> None:
+    def finish(self, ok: bool = True) -> None:
         if self.finished:
             return
         self.finished = True
@@ -386,20 +384,15 @@ class WorldNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    flag = spinning.init(args)
-    try:
-        node = WorldNode()
-    except (InvalidParameterValueException, ParameterError) as error:
-        print(f"bob-world: parameter rejected: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        spinning.spin([node], flag, done=lambda: node.finished)
-    finally:
-        if not node.finished:
-            node._finish(ok=False)
-    return 0
+    nodes: list[WorldNode] = []
 
+    def make() -> list[WorldNode]:
+        nodes.append(WorldNode())
+        return nodes
+
+    return spinning.run(
+        "bob-world", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish(ok=False)
+    )
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,1 @@
+"""Experiments: parameter sweeps, the paper's figures and report, and drawings of runs."""
