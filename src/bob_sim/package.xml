@@ -13,6 +13,11 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-pil</exec_depend>
+  <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
   <exec_depend>bob_interfaces</exec_depend>
   <exec_depend>bob_agent</exec_depend>
   <exec_depend>bob_target</exec_depend>

@@ -85,7 +85,7 @@ def test_an_agent_killed_mid_run_is_declared_dead_and_the_run_completes(tmp_path
     time.sleep(1.0)
     os.kill(info["processes"]["bob_2"]["pid"], signal.SIGKILL)
     out, err = fleet.communicate(timeout=300)
-    assert fleet.returncode == 0, err[-2000:]
+    assert fleet.returncode == 0, out[-3000:] + err[-2000:]
     result = json.loads(out)
     assert result["ok"] and result["steps"] == 1500
     assert [d["node"] for d in result["dead_nodes"]] == ["bob_2"]
@@ -103,7 +103,7 @@ def test_malformed_messages_are_dropped_and_counted_without_corrupting_the_run(t
     )  # fmt: skip
     assert inject.returncode == 0, inject.stderr[-2000:]
     out, err = fleet.communicate(timeout=300)
-    assert fleet.returncode == 0, err[-2000:]
+    assert fleet.returncode == 0, out[-3000:] + err[-2000:]
     result = json.loads(out)
     assert result["ok"] and result["dead_nodes"] == []
     rejected = result["rejected"]["world"]
@@ -119,7 +119,7 @@ def test_two_fleets_side_by_side_do_not_interfere(tmp_path: Path) -> None:
     results = []
     for fleet in fleets:
         out, err = fleet.communicate(timeout=300)
-        assert fleet.returncode == 0, err[-2000:]
+        assert fleet.returncode == 0, out[-3000:] + err[-2000:]
         results.append(json.loads(out))
     assert results[0]["domain_id"] != results[1]["domain_id"]
     for seed, result in zip((1, 2), results, strict=True):

@@ -194,5 +194,6 @@ class AgentNode(Node):
 def main(args: list[str] | None = None) -> int:
     return spinning.run("bob-agent", lambda: [AgentNode()], args)
 
+
 if __name__ == "__main__":
     sys.exit(main())

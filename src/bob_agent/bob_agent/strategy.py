@@ -59,9 +59,7 @@ def squared_distance(state: AgentState, x: float, y: float) -> float:
     return dx * dx + dy * dy
 
 
-def perceive(
-    state: AgentState, detections: Sequence[tuple[float, float]], t: int, params: AgentParams
-) -> AgentState:
+def perceive(state: AgentState, detections: Sequence[tuple[float, float]], t: int, params: AgentParams) -> AgentState:
     """Phase B.2-3: adopt the nearest detected target (ties by lower index), then expire memory."""
     if detections:
         nearest = min(range(len(detections)), key=lambda m: (squared_distance(state, *detections[m]), m))

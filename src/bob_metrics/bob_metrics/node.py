@@ -127,5 +127,6 @@ def main(args: list[str] | None = None) -> int:
         "bob-metrics", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish()
     )
 
+
 if __name__ == "__main__":
     sys.exit(main())

@@ -101,5 +101,6 @@ class TargetNode(Node):
 def main(args: list[str] | None = None) -> int:
     return spinning.run("bob-target", lambda: [TargetNode()], args)
 
+
 if __name__ == "__main__":
     sys.exit(main())

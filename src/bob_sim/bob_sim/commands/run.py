@@ -33,8 +33,8 @@ def handle(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     result = simulate(scenario, args.engine, show_progress=not args.json)
     result["elapsed_s"] = time.perf_counter() - started
-    result["agent_steps_per_second"] = scenario.agents * scenario.run.steps * scenario.run.replicas / max(
-        result["elapsed_s"], 1e-9
+    result["agent_steps_per_second"] = (
+        scenario.agents * scenario.run.steps * scenario.run.replicas / max(result["elapsed_s"], 1e-9)
     )
     series = result.pop("series")
     if args.out:

@@ -120,7 +120,11 @@ class BatchSimulation:
         """Replica `replica`'s agents in the pure model's form (for comparison and drawing)."""
         return [
             strategy.AgentState(
-                float(a["x"]), float(a["y"]), float(a["vx"]), float(a["vy"]), bool(a["tracking"]),
+                float(a["x"]),
+                float(a["y"]),
+                float(a["vx"]),
+                float(a["vy"]),
+                bool(a["tracking"]),
                 float(a["radius"]),
                 strategy.Sighting(float(a["sx"]), float(a["sy"]), int(a["st"])) if a["has_sighting"] else None,
                 strategy.Sighting(float(a["px"]), float(a["py"]), int(a["pt"])) if a["has_attraction"] else None,
@@ -132,8 +136,16 @@ class BatchSimulation:
         """Replica `replica`'s targets in the pure model's form."""
         return [
             policy.TargetState(
-                float(o["x"]), float(o["y"]), float(o["heading"]), float(o["vx"]), float(o["vy"]),
-                float(o["wx"]), float(o["wy"]), int(o["timer"]), int(o["encounters"]), int(o["escape_left"]),
+                float(o["x"]),
+                float(o["y"]),
+                float(o["heading"]),
+                float(o["vx"]),
+                float(o["vy"]),
+                float(o["wx"]),
+                float(o["wy"]),
+                int(o["timer"]),
+                int(o["encounters"]),
+                int(o["escape_left"]),
             )
             for o in self.targets[replica]
         ]

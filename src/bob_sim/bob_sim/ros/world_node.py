@@ -394,5 +394,6 @@ def main(args: list[str] | None = None) -> int:
         "bob-world", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish(ok=False)
     )
 
+
 if __name__ == "__main__":
     sys.exit(main())

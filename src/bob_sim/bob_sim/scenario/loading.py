@@ -91,4 +91,3 @@ def parse_value(text: str) -> object:
 def load_scenario(name_or_file: str = "evasive", overrides: dict[str, object] | None = None) -> Scenario:
     """The validated Scenario of a preset or file with overrides applied."""
     return scenario_from_dict(apply_overrides(read_config(name_or_file), overrides or {}))
-
