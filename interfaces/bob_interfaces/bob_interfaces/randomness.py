@@ -21,6 +21,7 @@ class StreamKind(IntEnum):
     TARGET_PLACEMENT = 2
     TARGET = 3
     AGENT = 4
+    LINK = 5  # index: the receiving buoy
 
 
 def mix64(z: int) -> int:

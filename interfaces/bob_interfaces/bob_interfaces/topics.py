@@ -41,6 +41,12 @@ STEP_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )  # fmt: skip
+# The snapshots and running metrics: a lockstep world does not wait for their readers (metrics node,
+# recorder), so a reader busy for a moment must not lose a step: writer and reader keep 1000 samples.
+SNAPSHOT_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)  # fmt: skip
 # The mode is published on change and latched, so a late `ros2 topic echo` sees the current one.
 LATCHED_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -56,11 +62,11 @@ def contract(agents: int, targets: int) -> dict[str, tuple[str, QoSProfile]]:
     """Every topic of a fleet with its type and QoS: what `ros2 topic list -t` shows (less rosout)."""
     fleet = {
         CLOCK: ("rosgraph_msgs/msg/Clock", STEP_QOS),
-        SWARM_AGENTS: ("geometry_msgs/msg/PoseArray", STEP_QOS),
-        SWARM_TARGETS: ("geometry_msgs/msg/PoseArray", STEP_QOS),
-        SWARM_MODES: ("std_msgs/msg/UInt32MultiArray", STEP_QOS),
-        METRICS_XI: ("std_msgs/msg/Float64", STEP_QOS),
-        METRICS_THETA: ("std_msgs/msg/Float64", STEP_QOS),
+        SWARM_AGENTS: ("geometry_msgs/msg/PoseArray", SNAPSHOT_QOS),
+        SWARM_TARGETS: ("geometry_msgs/msg/PoseArray", SNAPSHOT_QOS),
+        SWARM_MODES: ("std_msgs/msg/UInt32MultiArray", SNAPSHOT_QOS),
+        METRICS_XI: ("std_msgs/msg/Float64", SNAPSHOT_QOS),
+        METRICS_THETA: ("std_msgs/msg/Float64", SNAPSHOT_QOS),
     }
     for i in range(agents):
         ns = buoy_namespace(i)

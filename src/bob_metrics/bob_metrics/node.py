@@ -44,7 +44,7 @@ class MetricsNode(Node):
         self.last_progress = 0.0
         self.rejected: dict[str, int] = {}
         self.finished = False
-        qos = topics.STEP_QOS
+        qos = topics.SNAPSHOT_QOS
         self.xi_pub = self.create_publisher(Float64, topics.METRICS_XI, qos)
         self.theta_pub = self.create_publisher(Float64, topics.METRICS_THETA, qos)
         self.create_subscription(PoseArray, topics.SWARM_AGENTS, lambda m: self.on_snapshot("agents", m), qos)

@@ -21,7 +21,7 @@ from bob_interfaces import topics
 from bob_interfaces.validation import ParameterError
 from bob_sim.commands.scenario_args import add_scenario_options, scenario_from
 from bob_sim.ros.domain import DomainLease, fleet_environment
-from bob_sim.ros.processes import Child, spawn, stop_all
+from bob_sim.ros.processes import Child, respawn, spawn, stop_all
 from bob_sim.scenario import Scenario
 from bob_sim.version import code_version
 
@@ -48,6 +48,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--agents-per-process", type=int, default=0, metavar="M",
         help=f"agent nodes per process (default: 1 up to {SOLO_UP_TO} buoys, else {GROUP_SIZE})",
     )  # fmt: skip
+    parser.add_argument("--link-loss", type=float, default=0.0, metavar="P", help="beacon loss probability")
+    parser.add_argument("--link-delay", type=int, default=0, metavar="D", help="beacon delay: up to D steps")
+    parser.add_argument("--restart", action="store_true", help="restart agent processes that die (empty memory)")
+    parser.add_argument(
+        "--max-restarts", type=int, default=3, metavar="R", help="restarts per agent process (default: 3)"
+    )
     parser.add_argument("--record-trajectory", action="store_true", help="save every step's positions")
     parser.add_argument("--out", type=Path, metavar="DIR", help="run directory (default: results/fleet-<time>)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -64,6 +70,12 @@ def main(argv: list[str] | None = None) -> int:
             raise ParameterError("--rate", args.rate, "a finite number > 0")
         if not (args.timeout > 0 and math.isfinite(args.timeout)):
             raise ParameterError("--timeout", args.timeout, "a finite number > 0")
+        if not 0.0 <= args.link_loss < 1.0:
+            raise ParameterError("--link-loss", args.link_loss, "a probability in [0, 1)")
+        if not 0 <= args.link_delay <= 1000:
+            raise ParameterError("--link-delay", args.link_delay, "an integer number of steps in [0, 1000]")
+        if args.max_restarts < 0:
+            raise ParameterError("--max-restarts", args.max_restarts, "an integer >= 0")
         if args.agents_per_process < 0:
             raise ParameterError("--agents-per-process", args.agents_per_process, "an integer >= 0 (0: automatic)")
         lease = DomainLease(args.domain_id)
@@ -90,6 +102,7 @@ class FleetRun:
         self.metrics_progress: dict = {}
         self.world_progress: dict = {}
         self.dead: list[dict] = []
+        self.restarts: list[dict] = []
         self.failure: str | None = None
 
     # ---- files ----
@@ -105,6 +118,8 @@ class FleetRun:
             "timeout": float(self.args.timeout),
             "out_dir": str(self.dir),
             "record_trajectory": int(self.args.record_trajectory),
+            "link_loss": float(self.args.link_loss),
+            "link_delay": int(self.args.link_delay),
         }
         params["/world"] = world
         params["/metrics"] = {
@@ -202,9 +217,26 @@ class FleetRun:
             if not metrics.alive() and self.metrics_done is None and self.events.empty():
                 self.failure = f"metrics process exited with status {metrics.process.returncode} (see {metrics.log})"
                 return
+            if self.args.restart and self.world_done is None:
+                self.restart_dead_agents()
             if time.monotonic() - last_line > (0.5 if sys.stderr.isatty() else 10.0):
                 last_line = time.monotonic()
                 self.show_progress()
+
+    def restart_dead_agents(self) -> None:
+        """Respawn agent processes that exited, up to --max-restarts each; their buoys rejoin with empty memory."""
+        for index, child in enumerate(self.children):
+            if not child.ids or child.alive():
+                continue
+            attempt = 1 + sum(r["process"] == child.name for r in self.restarts)
+            if attempt > self.args.max_restarts:
+                continue
+            self.children[index] = respawn(child, attempt)
+            step = self.world_progress.get("step", 0)
+            self.restarts.append({"process": child.name, "attempt": attempt, "exit_status": child.process.returncode,
+                                  "step": step})  # fmt: skip
+            if not self.args.json:
+                print(f"bob-fleet: {child.name} exited ({child.process.returncode}); restarted", file=sys.stderr)
 
     def handle(self, source: str, line: str | None) -> None:
         if not line:
@@ -264,8 +296,14 @@ class FleetRun:
             print(f"bob-fleet: killed after the grace period: {', '.join(killed)}", file=sys.stderr)
 
     def result(self, elapsed: float, interrupted: str | None) -> dict:
-        metrics = _read_json(self.dir / "metrics.json")
+        # A dead world or metrics node wrote no summary: fall back on the last progress it reported.
+        metrics = _read_json(self.dir / "metrics.json") or {
+            k: v for k, v in self.metrics_progress.items() if k in ("xi", "theta")
+        }
         world = _read_json(self.dir / "world.json") or {k: v for k, v in (self.world_done or {}).items() if k != "_at"}
+        world = world or {k: v for k, v in self.world_progress.items() if k == "steps_per_second"} | {
+            "steps": self.world_progress.get("step", 0)
+        }
         ok = self.failure is None and interrupted is None and bool(world.get("ok")) and bool(metrics.get("complete"))
         record = {
             "ok": ok,
@@ -277,6 +315,9 @@ class FleetRun:
             "mode": self.args.mode,
             "steps_per_second": world.get("steps_per_second"),
             "dead_nodes": world.get("dead_nodes", self.dead),
+            "rejoined_nodes": world.get("rejoined_nodes", []),
+            "restarts": self.restarts,
+            "link": {"loss": self.args.link_loss, "delay": self.args.link_delay},
             "rejected": {"world": world.get("rejected", {}), "metrics": metrics.get("rejected", {})},
             "startup_s": world.get("startup_s"),
             "elapsed_s": elapsed,

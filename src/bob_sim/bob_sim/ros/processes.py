@@ -18,6 +18,8 @@ class Child:
     name: str
     process: subprocess.Popen
     log: Path
+    command: list[str]
+    env: dict[str, str]
     ids: list[int] = field(default_factory=list)
 
     @property
@@ -51,10 +53,17 @@ def spawn(name: str, command: list[str], env: dict[str, str], log_dir: Path, eve
         text=True,
     )
     log_file.close()
-    child = Child(name, process, log)
+    child = Child(name, process, log, command, env)
     if events is not None:
         threading.Thread(target=_forward, args=(child, events), daemon=True).start()
     return child
+
+
+def respawn(child: Child, attempt: int) -> Child:
+    """Start a dead child's command again (same environment and ids); its log is `<name>.restart<attempt>.log`."""
+    again = spawn(f"{child.name}.restart{attempt}", child.command, child.env, child.log.parent, None)
+    again.name, again.ids = child.name, child.ids
+    return again
 
 
 def _forward(child: Child, events: queue.Queue) -> None:

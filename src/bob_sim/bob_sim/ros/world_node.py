@@ -26,6 +26,7 @@ from bob_interfaces import messages, spinning, topics
 from bob_interfaces.randomness import run_key
 from bob_interfaces.ros_params import declare, floating, integer, text
 from bob_interfaces.validation import ParameterError, check_choice
+from bob_sim.ros.link import LinkLayer
 from bob_sim.scenario import load_scenario
 from bob_sim.world.kinematics import agent_bound, clamp
 from bob_sim.world.placement import agent_start, target_start
@@ -42,6 +43,8 @@ PARAMETERS = {
     "out_dir": text("", "where to write world.json (and trajectory.npz)"),
     "record_trajectory": integer(0, "1: save every step's positions to trajectory.npz", 0, 1),
     "progress_every": floating(1.0, "seconds between progress events", 0.05, 3600.0),
+    "link_loss": floating(0.0, "probability that a beacon does not reach a buoy", 0.0, 0.999),
+    "link_delay": integer(0, "largest delay of a beacon in steps (uniform 0..link_delay)", 0, 1000),
 }
 
 
@@ -59,6 +62,7 @@ class Member:
         self.command = (0.0, 0.0)
         self.alive = True
         self.ready = False
+        self.rejoining = False
         self.heard = time.monotonic()
 
 
@@ -80,6 +84,7 @@ class WorldNode(Node):
         self.bound = agent_bound(sc.world.arena, sc.world.wall_margin)
         key = run_key(sc.run.seed)
         self.agents = [Member(f"bob_{i}", *agent_start(key, i, self.arena)) for i in range(sc.agents)]
+        self.link = LinkLayer(sc.agents, key, value["link_loss"], value["link_delay"])
         self.targets = [Member(f"target_{m}", *target_start(key, m, self.arena)) for m in range(sc.target_count)]
         self.t = 0
         self.phase = "startup"
@@ -89,6 +94,7 @@ class WorldNode(Node):
         self.modes = [topics.SEARCH] * sc.agents
         self.rejected: dict[str, int] = {}
         self.dead: list[dict] = []
+        self.rejoined: list[dict] = []
         self.trajectory: list[np.ndarray] = []
         self.started = time.monotonic()
         self.first_step_at = 0.0
@@ -108,9 +114,10 @@ class WorldNode(Node):
         qos = topics.STEP_QOS
         pub = self.create_publisher
         self.clock_pub = pub(Clock, topics.CLOCK, qos)
-        self.swarm_agents_pub = pub(PoseArray, topics.SWARM_AGENTS, qos)
-        self.swarm_targets_pub = pub(PoseArray, topics.SWARM_TARGETS, qos)
-        self.modes_pub = pub(UInt32MultiArray, topics.SWARM_MODES, qos)
+        snapshot_qos = topics.SNAPSHOT_QOS
+        self.swarm_agents_pub = pub(PoseArray, topics.SWARM_AGENTS, snapshot_qos)
+        self.swarm_targets_pub = pub(PoseArray, topics.SWARM_TARGETS, snapshot_qos)
+        self.modes_pub = pub(UInt32MultiArray, topics.SWARM_MODES, snapshot_qos)
         self.pose_pubs, self.detection_pubs, self.inbox_pubs = [], [], []
         for i in range(len(self.agents)):
             ns = topics.buoy_namespace(i)
@@ -166,6 +173,8 @@ class WorldNode(Node):
         agent.heard = time.monotonic()
         if row.step == 0:
             agent.ready = True
+            if not agent.alive and self.phase != "done":
+                agent.rejoining = True  # a restarted agent: it takes part again from the next step
             return
         if self.mode == "realtime":
             self.beacons[i] = array("d", messages.beacon_values(row))
@@ -228,6 +237,7 @@ class WorldNode(Node):
 
     def _start_step(self) -> None:
         self.t += 1
+        self._readmit()
         if self.t == 1:
             self.first_step_at = time.monotonic()
         self._publish_step_start()
@@ -292,14 +302,13 @@ class WorldNode(Node):
                 )
 
     def _publish_link_layer(self) -> None:
-        """Each live buoy's inbox: every other live buoy's latest beacon; and the recorded modes."""
-        live = [i for i, a in enumerate(self.agents) if a.alive and i in self.beacons]
+        """Each live buoy's inbox: the other live buoys' latest beacons as the link delivers them; the modes."""
         modes = [self.modes[i] if a.alive else topics.DEAD for i, a in enumerate(self.agents)]
         self.modes_pub.publish(messages.modes_message(self.t, modes))
-        for i, agent in enumerate(self.agents):
-            if agent.alive:
-                rows = [self.beacons[j] for j in live if j != i]
-                self.inbox_pubs[i].publish(messages.beacon_rows_message(rows))
+        sent = {i: row for i, row in self.beacons.items() if self.agents[i].alive}
+        recipients = [i for i, a in enumerate(self.agents) if a.alive]
+        for i, rows in self.link.deliver(self.t, sent, recipients).items():
+            self.inbox_pubs[i].publish(messages.beacon_rows_message(rows))
 
     # ---- kinematics and bookkeeping ----
 
@@ -322,8 +331,18 @@ class WorldNode(Node):
         elapsed = time.monotonic() - self.first_step_at if self.first_step_at else 0.0
         return self.t / elapsed if elapsed > 0 else 0.0
 
+    def _readmit(self) -> None:
+        """Bring back the dead agents that said hello again (restarted, with empty memory)."""
+        for i, agent in enumerate(self.agents):
+            if agent.rejoining:
+                agent.alive, agent.rejoining, agent.heard = True, False, time.monotonic()
+                self.beacons.pop(i, None)
+                self.rejoined.append({"node": agent.name, "step": self.t})
+                emit("rejoined", node=agent.name, step=self.t)
+
     def _declare_dead(self, member: Member) -> None:
         member.alive = False
+        member.rejoining = False
         self.dead.append({"node": member.name, "step": self.t})
         emit("dead", node=member.name, step=self.t)
 
@@ -371,6 +390,7 @@ class WorldNode(Node):
             "steps_per_second": self.steps_per_second(),
             "startup_s": (self.first_step_at or time.monotonic()) - self.started,
             "dead_nodes": self.dead,
+            "rejoined_nodes": self.rejoined,
             "rejected": self.rejected,
         }
         if self.startup_missing or self.startup_unmatched:
