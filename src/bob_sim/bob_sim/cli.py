@@ -5,17 +5,20 @@ import sys
 from collections.abc import Sequence
 
 from bob_interfaces.validation import ParameterError
-from bob_sim.commands import draw
+from bob_sim.commands import draw, reproduce
 from bob_sim.commands import run as run_command
 from bob_sim.commands import sweep as sweep_command
+from bob_sim.commands.scenario_args import one_line_errors
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="bob-sim", description="The BoB batch simulator.")
+    one_line_errors(parser)
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run_command.add_parser(commands)
     draw.add_parser(commands)
     sweep_command.add_parser(commands)
+    reproduce.add_parser(commands)
     args = parser.parse_args(argv)
     try:
         return args.handler(args)
