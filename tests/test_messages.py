@@ -69,4 +69,4 @@ def test_modes_message_carries_its_step() -> None:
 def test_the_contract_names_every_per_buoy_topic() -> None:
     contract = topics.contract(2, 1)
     assert "/bob_1/beacon" in contract and "/target_0/cmd_vel" in contract and "/clock" in contract
-    assert len(contract) == 6 + 6 * 2 + 4 * 1
+    assert len(contract) == 6 + 7 * 2 + 4 * 1

@@ -10,8 +10,9 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
+  <!-- /clock, read by rclpy when the agent runs with use_sim_time -->
   <exec_depend>rosgraph_msgs</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>bob_interfaces</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

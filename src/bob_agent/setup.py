@@ -17,5 +17,7 @@ setup(
     ],
     install_requires=["setuptools"],
     zip_safe=False,
-    entry_points={"console_scripts": ["bob-agent = bob_agent.node:main"]},
+    entry_points={
+        "console_scripts": ["bob-agent = bob_agent.node:main", "bob-agent-lifecycle = bob_agent.lifecycle:main"]
+    },
 )

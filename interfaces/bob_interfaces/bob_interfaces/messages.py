@@ -1,7 +1,7 @@
 """Conversions between messages and model values, with validation of everything that arrives.
 
-A malformed message (wrong shape, non-finite number, bad stamp) raises MessageError naming the
-reason; nodes drop it and count the reason, and never crash on it.
+A malformed message (wrong shape, non-finite number, bad stamp, a frame other than FRAME) raises
+MessageError naming the reason; nodes drop it and count the reason, and never crash on it.
 """
 
 import math
@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TwistStamped
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension, UInt32MultiArray
+from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension, UInt32MultiArray
 
 from bob_interfaces.topics import BEACON_FIELDS, FRAME
 
@@ -57,6 +57,13 @@ class StepClock:
             raise MessageError("stamp_not_on_a_step")
         return ns // self.ns_per_step
 
+    def step_within(self, stamp: Time) -> int:
+        """The step a stamp falls in (for sources that do not stamp on step boundaries)."""
+        ns = stamp.sec * NS_PER_S + stamp.nanosec
+        if ns < 0:
+            raise MessageError("negative_stamp")
+        return ns // self.ns_per_step
+
     def step_at(self, ns: int) -> int:
         """The step a clock reading (ns) falls in."""
         return ns // self.ns_per_step
@@ -65,6 +72,15 @@ class StepClock:
 def _finite(*values: float) -> None:
     if not all(math.isfinite(v) for v in values):
         raise MessageError("non_finite")
+
+
+def _in_frame(header: Header) -> None:
+    if header.frame_id != FRAME:
+        raise MessageError("wrong_frame")
+
+
+def _step(stamp: Time, clock: StepClock, exact: bool) -> int:
+    return clock.step_of(stamp) if exact else clock.step_within(stamp)
 
 
 def pose_stamped(x: float, y: float, stamp: Time) -> PoseStamped:
@@ -77,11 +93,13 @@ def pose_stamped(x: float, y: float, stamp: Time) -> PoseStamped:
     return msg
 
 
-def read_pose(msg: PoseStamped, clock: StepClock, scale: float = 1.0) -> tuple[int, float, float]:
-    """(step, x, y) in model units (positions divided by metres per unit)."""
+def read_pose(msg: PoseStamped, clock: StepClock, scale: float = 1.0, exact: bool = True) -> tuple[int, float, float]:
+    """(step, x, y) in model units (positions divided by metres per unit); `exact=False` takes the
+    step a stamp falls in instead of requiring a stamp on a step boundary."""
+    _in_frame(msg.header)
     x, y = msg.pose.position.x, msg.pose.position.y
     _finite(x, y)
-    return clock.step_of(msg.header.stamp), x / scale, y / scale
+    return _step(msg.header.stamp, clock, exact), x / scale, y / scale
 
 
 def pose_array(points: Sequence[tuple[float, float]], stamp: Time) -> PoseArray:
@@ -94,11 +112,14 @@ def pose_array(points: Sequence[tuple[float, float]], stamp: Time) -> PoseArray:
     return msg
 
 
-def read_pose_array(msg: PoseArray, clock: StepClock, scale: float = 1.0) -> tuple[int, list[tuple[float, float]]]:
+def read_pose_array(
+    msg: PoseArray, clock: StepClock, scale: float = 1.0, exact: bool = True
+) -> tuple[int, list[tuple[float, float]]]:
+    _in_frame(msg.header)
     points = [(p.position.x, p.position.y) for p in msg.poses]
     for x, y in points:
         _finite(x, y)
-    return clock.step_of(msg.header.stamp), [(x / scale, y / scale) for x, y in points]
+    return _step(msg.header.stamp, clock, exact), [(x / scale, y / scale) for x, y in points]
 
 
 def twist_stamped(vx: float, vy: float, stamp: Time) -> TwistStamped:
@@ -111,6 +132,7 @@ def twist_stamped(vx: float, vy: float, stamp: Time) -> TwistStamped:
 
 
 def read_twist(msg: TwistStamped, clock: StepClock) -> tuple[int, float, float]:
+    _in_frame(msg.header)
     vx, vy = msg.twist.linear.x, msg.twist.linear.y
     _finite(vx, vy)
     return clock.step_of(msg.header.stamp), vx, vy
@@ -138,22 +160,38 @@ def beacon_rows_message(rows: Sequence[Sequence[float]]) -> Float64MultiArray:
 
 def read_beacon_rows(msg: Float64MultiArray) -> list[BeaconRow]:
     """The rows of a beacon or inbox message; any malformed row rejects the whole message."""
+    rows = read_beacon_rows_each(msg)
+    for row in rows:
+        if isinstance(row, MessageError):
+            raise row
+    return rows
+
+
+def read_beacon_rows_each(msg: Float64MultiArray) -> list[BeaconRow | MessageError]:
+    """Each row of an inbox, or the error that rejects that row alone (a bad shape rejects them all)."""
     data = msg.data
     if len(data) % FIELDS:
         raise MessageError("bad_shape")
-    rows = []
+    rows: list[BeaconRow | MessageError] = []
     for start in range(0, len(data), FIELDS):
-        sender, step, x, y, has, sx, sy, st, mode = data[start : start + FIELDS]
-        _finite(sender, step, x, y, has, sx, sy, st, mode)
-        if sender < 0 or step < 0 or not float(sender).is_integer() or not float(step).is_integer():
-            raise MessageError("bad_id_or_step")
-        sighting = None
-        if has:
-            if st < 0 or not float(st).is_integer():
-                raise MessageError("bad_sighting_step")
-            sighting = (sx, sy, int(st))
-        rows.append(BeaconRow(int(sender), int(step), x, y, sighting, bool(mode)))
+        try:
+            rows.append(_beacon_row(data[start : start + FIELDS]))
+        except MessageError as error:
+            rows.append(error)
     return rows
+
+
+def _beacon_row(values: Sequence[float]) -> BeaconRow:
+    sender, step, x, y, has, sx, sy, st, mode = values
+    _finite(sender, step, x, y, has, sx, sy, st, mode)
+    if sender < 0 or step < 0 or not float(sender).is_integer() or not float(step).is_integer():
+        raise MessageError("bad_id_or_step")
+    sighting = None
+    if has:
+        if st < 0 or not float(st).is_integer():
+            raise MessageError("bad_sighting_step")
+        sighting = (sx, sy, int(st))
+    return BeaconRow(int(sender), int(step), x, y, sighting, bool(mode))
 
 
 def modes_message(step: int, modes: Sequence[int]) -> UInt32MultiArray:

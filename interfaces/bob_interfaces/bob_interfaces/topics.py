@@ -13,6 +13,7 @@ BEACON = "beacon"
 INBOX = "inbox"
 CMD_VEL = "cmd_vel"
 MODE = "mode"
+REJECTED = "rejected"  # std_msgs/String: JSON {reason: count} of the inputs the agent rejected
 # per target (relative to /target_<m>)
 TARGET_POSE = "pose"
 TARGET_CONTACTS = "contacts"
@@ -76,6 +77,7 @@ def contract(agents: int, targets: int) -> dict[str, tuple[str, QoSProfile]]:
         fleet[f"{ns}/{INBOX}"] = ("std_msgs/msg/Float64MultiArray", STEP_QOS)
         fleet[f"{ns}/{CMD_VEL}"] = ("geometry_msgs/msg/TwistStamped", STEP_QOS)
         fleet[f"{ns}/{MODE}"] = ("std_msgs/msg/UInt8", LATCHED_QOS)
+        fleet[f"{ns}/{REJECTED}"] = ("std_msgs/msg/String", LATCHED_QOS)
     for m in range(targets):
         ns = target_namespace(m)
         fleet[f"{ns}/{TARGET_POSE}"] = ("geometry_msgs/msg/PoseStamped", STEP_QOS)

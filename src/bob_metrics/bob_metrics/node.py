@@ -13,7 +13,7 @@ from pathlib import Path
 
 from geometry_msgs.msg import PoseArray
 from rclpy.node import Node
-from std_msgs.msg import Float64, UInt32MultiArray
+from std_msgs.msg import Float64, String, UInt32MultiArray
 
 from bob_interfaces import messages, spinning, topics
 from bob_interfaces.ros_params import declare, floating, integer, text
@@ -27,6 +27,7 @@ PARAMETERS = {
     "seconds_per_step": floating(1.0, "sim time per step", 1e-9),
     "out_file": text("", "where to write the summary JSON"),
     "progress_every": floating(1.0, "seconds between progress events", 0.05, 3600.0),
+    "agents": integer(0, "buoys whose rejection counts (/bob_<i>/rejected) go into the summary", 0, 1_000_000),
 }
 
 
@@ -50,6 +51,13 @@ class MetricsNode(Node):
         self.create_subscription(PoseArray, topics.SWARM_AGENTS, lambda m: self.on_snapshot("agents", m), qos)
         self.create_subscription(PoseArray, topics.SWARM_TARGETS, lambda m: self.on_snapshot("targets", m), qos)
         self.create_subscription(UInt32MultiArray, topics.SWARM_MODES, self.on_modes, qos)
+        self.agents_rejected: dict[str, dict[str, int]] = {}
+        for i in range(value["agents"]):
+            name = topics.buoy_namespace(i)
+            self.create_subscription(
+                String, f"{name}/{topics.REJECTED}", lambda m, b=name[1:]: self.on_agent_rejected(b, m),
+                topics.LATCHED_QOS,
+            )  # fmt: skip
 
     def on_snapshot(self, name: str, msg: PoseArray) -> None:
         try:
@@ -58,6 +66,17 @@ class MetricsNode(Node):
             self.rejected[error.reason] = self.rejected.get(error.reason, 0) + 1
             return
         self.store(step, name, points)
+
+    def on_agent_rejected(self, buoy: str, msg: String) -> None:
+        """A buoy's latest counts of the inputs it rejected, {reason: count} as JSON."""
+        try:
+            counts = json.loads(msg.data)
+            if not isinstance(counts, dict) or not all(isinstance(v, int) for v in counts.values()):
+                raise ValueError("not a {reason: count} object")
+        except ValueError:
+            self.rejected["agent_counts_malformed"] = self.rejected.get("agent_counts_malformed", 0) + 1
+            return
+        self.agents_rejected[buoy] = {str(k): v for k, v in counts.items()}
 
     def on_modes(self, msg: UInt32MultiArray) -> None:
         try:
@@ -104,6 +123,7 @@ class MetricsNode(Node):
             "complete": self.metrics.total.steps == self.steps,
             "series": self.metrics.series(),
             "rejected": self.rejected,
+            "agents_rejected": self.agents_rejected,
         }
         if self.out_file:
             self.out_file.parent.mkdir(parents=True, exist_ok=True)

@@ -128,15 +128,17 @@ class FleetRun:
             "steps": sc.run.steps,
             "window": sc.run.window,
             "out_file": str(self.dir / "metrics.json"),
+            "agents": sc.agents,  # whose rejection counts it collects
         }
         for m in range(sc.target_count):
             target = {k: v for k, v in sc.to_dict()["targets"].items() if k != "count"}
             params[f"{topics.target_namespace(m)}/target"] = {
                 "target_id": m, "seed": sc.run.seed, "arena": sc.world.arena, **target,
             }  # fmt: skip
+        fleet = {"fleet_size": sc.agents, "arena": sc.world.arena, "use_sim_time": True}  # bad-input bounds, ROS time
         for i in range(sc.agents):
             agent = vars(sc.agent_params(i)).copy()
-            params[f"{topics.buoy_namespace(i)}/agent"] = {"buoy_id": i, "seed": sc.run.seed, **agent}
+            params[f"{topics.buoy_namespace(i)}/agent"] = {"buoy_id": i, "seed": sc.run.seed, **agent, **fleet}
         path = self.dir / "params.yaml"
         as_ros = {name: {"ros__parameters": values} for name, values in params.items()}
         path.write_text(yaml.safe_dump(as_ros, sort_keys=False))
@@ -318,7 +320,8 @@ class FleetRun:
             "rejoined_nodes": world.get("rejoined_nodes", []),
             "restarts": self.restarts,
             "link": {"loss": self.args.link_loss, "delay": self.args.link_delay},
-            "rejected": {"world": world.get("rejected", {}), "metrics": metrics.get("rejected", {})},
+            "rejected": {"world": world.get("rejected", {}), "metrics": metrics.get("rejected", {}),
+                         "agents": metrics.get("agents_rejected", {})},  # fmt: skip
             "startup_s": world.get("startup_s"),
             "elapsed_s": elapsed,
             "domain_id": self.domain_id,
