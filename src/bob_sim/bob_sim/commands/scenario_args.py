@@ -2,9 +2,9 @@
 
 import argparse
 
-from bob_interfaces.validation import ParameterError
+from bob_interfaces.validation import ParameterError, one_line
 from bob_sim.scenario import Scenario, load_scenario
-from bob_sim.scenario.loading import parse_value
+from bob_sim.scenario.loading import parse_value, resolve_key
 
 # option dest -> the scenario key it sets
 SHORTCUTS = {
@@ -23,7 +23,8 @@ SHORTCUTS = {
 
 
 def add_scenario_options(parser: argparse.ArgumentParser) -> None:
-    """--scenario, the shortcut options, and --set key=value."""
+    """--scenario, the shortcut options, and --set key=value; the parser's usage errors become one line."""
+    one_line_errors(parser)
     parser.add_argument("--scenario", default="evasive", help="preset name or YAML file (default: evasive)")
     parser.add_argument("--agents", type=int, metavar="N", help="number of buoys")
     parser.add_argument("--fast", type=int, metavar="F", help="how many of the N are fast (BoB-1)")
@@ -42,16 +43,28 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     )  # fmt: skip
 
 
+def one_line_errors(parser: argparse.ArgumentParser) -> None:
+    """Make `parser` report a usage error as one line `prog: error: ...` and exit 2 (no usage block)."""
+
+    def error(message: str) -> None:
+        parser.exit(2, f"{parser.prog}: error: {one_line(message)}\n")
+
+    parser.error = error
+
+
 def overrides_from(args: argparse.Namespace) -> dict[str, object]:
-    """The overrides that the options ask for, --set last."""
+    """The overrides that the options ask for, as `section.name` keys, --set last."""
     overrides: dict[str, object] = {
         key: getattr(args, dest) for dest, key in SHORTCUTS.items() if getattr(args, dest) is not None
     }
     for item in args.set:
-        key, sep, value = item.partition("=")
+        key, sep, text = item.partition("=")
+        key = key.strip()
         if not sep or not key:
             raise ParameterError("--set", item, "KEY=VALUE, e.g. --set agent.t_mem=10")
-        overrides[key.strip()] = parse_value(value.strip())
+        value = parse_value(text.strip())
+        section, name = resolve_key(key, value)
+        overrides[f"{section}.{name}"] = value
     return overrides
 
 

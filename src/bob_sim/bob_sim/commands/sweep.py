@@ -4,7 +4,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from bob_interfaces.validation import ParameterError
+from bob_interfaces.validation import ParameterError, check_int
 from bob_sim.commands.scenario_args import add_scenario_options, overrides_from
 from bob_sim.experiments.grid import parse_axis, points
 from bob_sim.experiments.sweep import run_sweep
@@ -26,9 +26,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def handle(args: argparse.Namespace) -> int:
     overrides = overrides_from(args)
-    replicas = int(overrides.pop("run.replicas", 1))
-    if replicas < 1:
-        raise ParameterError("run.replicas", replicas, "an integer >= 1")
+    replicas = check_int("run.replicas", overrides.pop("run.replicas", 1), 1)
     if args.workers is not None and args.workers < 1:
         raise ParameterError("--workers", args.workers, "an integer >= 1")
     grid = points([parse_axis(spec) for spec in args.grid])

@@ -1,10 +1,13 @@
 """Parameter grids: `--grid key=values` specifications and their cartesian product of points."""
 
 import itertools
+import math
 
 from bob_interfaces.validation import ParameterError
 from bob_sim.commands.scenario_args import SHORTCUTS
 from bob_sim.scenario.loading import parse_value, resolve_key
+
+MAX_POINTS = 100_000  # a grid larger than this is a typo (k=1:10000000), not a sweep this machine can run
 
 
 def parse_axis(spec: str) -> tuple[str, list[object]]:
@@ -22,8 +25,13 @@ def parse_axis(spec: str) -> tuple[str, list[object]]:
         start, stop, step = [*numbers, 1][:3]
         if len(parts) > 3 or step < 1 or stop < start:
             raise ParameterError("--grid", spec, "a range START:STOP[:STEP] with START <= STOP and STEP >= 1")
+        if (stop - start) // step >= MAX_POINTS:
+            raise ParameterError("--grid", spec, f"a range of at most {MAX_POINTS} values")
         return key, list(range(start, stop + 1, step))
-    return key, [parse_value(v.strip()) for v in values.split(",") if v.strip()]
+    listed = [parse_value(v.strip()) for v in values.split(",") if v.strip()]
+    if not listed:
+        raise ParameterError("--grid", spec, "at least one value, e.g. fast=0,15,30")
+    return key, listed
 
 
 def canonical_key(key: str, values: object = None) -> str:
@@ -38,4 +46,6 @@ def points(axes: list[tuple[str, list[object]]]) -> list[dict[str, object]]:
     keys = [key for key, _ in axes]
     if len(set(keys)) != len(keys):
         raise ParameterError("--grid", ",".join(keys), "each key at most once")
+    if math.prod(len(values) for _, values in axes) > MAX_POINTS:
+        raise ParameterError("--grid", " x ".join(f"{len(v)} {k}" for k, v in axes), f"at most {MAX_POINTS} points")
     return [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*(values for _, values in axes))]

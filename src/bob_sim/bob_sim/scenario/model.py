@@ -1,5 +1,6 @@
 """The parameters of a run, grouped by what owns them, with the checks that span groups."""
 
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
 
 from bob_agent.params import AgentParams
@@ -8,6 +9,7 @@ from bob_target.params import TargetParams
 
 UPDATE_ORDERS = ("synchronous", "sequential")
 MAX_SEED = 2**63 - 1
+SECTIONS = ("world", "fleet", "agent", "targets", "engine", "run")
 
 
 @dataclass(frozen=True)
@@ -19,10 +21,13 @@ class WorldParams:
     sensing_radius: float = 1.0
 
     def __post_init__(self) -> None:
-        check_float("world.wall_margin", self.wall_margin, 0.0)
-        check_float("world.sensing_radius", self.sensing_radius, 0.0, low_open=True)
-        smallest = 2 * self.wall_margin
-        check_float("world.arena", self.arena, smallest, low_open=True)
+        margin = check_float("world.wall_margin", self.wall_margin, 0.0)
+        _store(
+            self,
+            wall_margin=margin,
+            sensing_radius=check_float("world.sensing_radius", self.sensing_radius, 0.0, low_open=True),
+            arena=check_float("world.arena", self.arena, 2 * margin, low_open=True),  # room inside the margins
+        )
 
 
 @dataclass(frozen=True)
@@ -38,12 +43,15 @@ class FleetParams:
 
     def __post_init__(self) -> None:
         agents = check_int("fleet.agents", self.agents, 2)
-        check_int("fleet.fast", self.fast, 0, agents)
-        check_int("fleet.k", self.k, 1, agents - 1)
-        if self.k_fast is not None:
-            check_int("fleet.k_fast", self.k_fast, 1, agents - 1)
-        check_float("fleet.v_slow", self.v_slow, 0.0, low_open=True)
-        check_float("fleet.v_fast", self.v_fast, 0.0, low_open=True)
+        _store(
+            self,
+            agents=agents,
+            fast=check_int("fleet.fast", self.fast, 0, agents),
+            k=check_int("fleet.k", self.k, 1, agents - 1),
+            k_fast=None if self.k_fast is None else check_int("fleet.k_fast", self.k_fast, 1, agents - 1),
+            v_slow=check_float("fleet.v_slow", self.v_slow, 0.0, low_open=True),
+            v_fast=check_float("fleet.v_fast", self.v_fast, 0.0, low_open=True),
+        )
 
 
 @dataclass(frozen=True)
@@ -53,7 +61,7 @@ class EngineParams:
     update_order: str = "synchronous"
 
     def __post_init__(self) -> None:
-        check_choice("engine.update_order", self.update_order, UPDATE_ORDERS)
+        _store(self, update_order=check_choice("engine.update_order", self.update_order, UPDATE_ORDERS))
 
 
 @dataclass(frozen=True)
@@ -66,10 +74,13 @@ class RunParams:
     window: int = 1000
 
     def __post_init__(self) -> None:
-        check_int("run.steps", self.steps, 1)
-        check_int("run.seed", self.seed, 0, MAX_SEED)
-        check_int("run.replicas", self.replicas, 1)
-        check_int("run.window", self.window, 1)
+        _store(
+            self,
+            steps=check_int("run.steps", self.steps, 1),
+            seed=check_int("run.seed", self.seed, 0, MAX_SEED),
+            replicas=check_int("run.replicas", self.replicas, 1),
+            window=check_int("run.window", self.window, 1),
+        )
 
 
 @dataclass(frozen=True)
@@ -90,7 +101,9 @@ class Scenario:
     run: RunParams
 
     def __post_init__(self) -> None:
-        check_int("targets.count", self.target_count, 1)
+        if not isinstance(self.name, str):
+            raise ParameterError("name", self.name, "a string")
+        _store(self, target_count=check_int("targets.count", self.target_count, 1))
 
     @property
     def agents(self) -> int:
@@ -123,41 +136,60 @@ class Scenario:
         }
 
 
-def scenario_from_dict(config: dict) -> Scenario:
-    """Build and validate a Scenario from the nested form; unknown names raise ParameterError."""
-    config = dict(config)
-    name = config.pop("name", "custom")
-    sections = {"world", "fleet", "agent", "targets", "engine", "run"}
-    for key in config:
-        if key not in sections:
-            raise ParameterError(key, config[key], "a section among " + ", ".join(sorted(sections)))
-    agent = dict(config.get("agent") or {})
+def scenario_from_dict(config: Mapping) -> Scenario:
+    """Build and validate a Scenario from the nested form; anything malformed raises ParameterError."""
+    if not isinstance(config, Mapping):
+        raise ParameterError("scenario", config, "a mapping of sections among " + ", ".join(SECTIONS))
+    for key, value in config.items():
+        if key != "name" and key not in SECTIONS:
+            raise ParameterError(_key_text(key), value, "a section among name, " + ", ".join(SECTIONS))
+    sections = {section: _section(section, config.get(section)) for section in SECTIONS}
+    agent, targets = sections["agent"], sections["targets"]
     for owned in ("k", "v_max"):
         if owned in agent:
             raise ParameterError(f"agent.{owned}", agent[owned], "set per buoy type in fleet.* instead")
-    targets = dict(config.get("targets") or {})
     count = targets.pop("count", 1)
     return Scenario(
-        name=str(name),
-        world=_build("world", WorldParams, config.get("world")),
-        fleet=_build("fleet", FleetParams, config.get("fleet")),
+        name=config.get("name", "custom"),
+        world=_build("world", WorldParams, sections["world"]),
+        fleet=_build("fleet", FleetParams, sections["fleet"]),
         agent=_build("agent", AgentParams, agent),
         targets=_build("targets", TargetParams, targets),
         target_count=count,
-        engine=_build("engine", EngineParams, config.get("engine")),
-        run=_build("run", RunParams, config.get("run")),
+        engine=_build("engine", EngineParams, sections["engine"]),
+        run=_build("run", RunParams, sections["run"]),
     )
 
 
-def _build(section: str, cls: type, values: dict | None):
-    values = dict(values or {})
+def _section(section: str, values: object) -> dict:
+    """A copy of one section's `name: value` mapping; a missing or empty (null) section means defaults."""
+    if values is None:
+        return {}
+    if not isinstance(values, Mapping):
+        raise ParameterError(section, values, f"a mapping of {section} parameters (name: value)")
+    return dict(values)
+
+
+def _build(section: str, cls: type, values: dict):
     known = set(cls.__dataclass_fields__)
     for key, value in values.items():
         if key not in known:
-            raise ParameterError(f"{section}.{key}", value, "a parameter among " + ", ".join(sorted(known)))
+            raise ParameterError(f"{section}.{_key_text(key)}", value, "a parameter among " + ", ".join(sorted(known)))
     try:
         return cls(**values)
     except ParameterError as error:
         if error.name.startswith(section + "."):
             raise
         raise ParameterError(f"{section}.{error.name}", error.value, error.allowed) from None
+
+
+def _key_text(key: object) -> str:
+    """A mapping key as an error names it: plain text as it is, anything else (empty, padded, 5) as a repr."""
+    plain = isinstance(key, str) and key and key.strip() == key
+    return key if plain else repr(key)
+
+
+def _store(params: object, **values: object) -> None:
+    """Set a frozen dataclass's fields to their validated, normalised values (int, float, str)."""
+    for name, value in values.items():
+        object.__setattr__(params, name, value)
