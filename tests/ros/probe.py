@@ -45,7 +45,8 @@ def main() -> None:
     seen: dict[str, list[str]] = {}
     while time.monotonic() < deadline:
         seen = dict(node.get_topic_names_and_types())
-        if all(name in seen for name in expected):
+        # a topic's subscribers (e.g. the agents' /clock, with use_sim_time) can be seen before its publisher
+        if all(name in seen and node.count_publishers(name) for name in expected):
             break
         rclpy.spin_once(node, timeout_sec=0.2)
     while time.monotonic() < deadline and any(

@@ -39,6 +39,7 @@ def test_three_buoy_fleet_matches_the_topic_contract(tmp_path: Path) -> None:
     fleet_topics = {n for n in report["topics"] if n not in ("/rosout", "/parameter_events")}
     assert fleet_topics == set(expected)
     assert {p["node"] for p in report["qos"]["/bob_1/beacon"]} == {"/bob_1/agent"}
+    assert {p["node"] for p in report["qos"]["/bob_1/rejected"]} == {"/bob_1/agent"}  # counts, latched
     assert {p["node"] for p in report["qos"]["/bob_1/inbox"]} == {"/world"}
 
     messages = report["messages"]
