@@ -2,6 +2,7 @@
 `--grid` specification a user gives, the result is a Scenario that keeps the model's constraints, or one
 clear ParameterError line naming the parameter, with exit status 2 and nothing written."""
 
+import argparse
 import contextlib
 import io
 import json
@@ -19,7 +20,7 @@ from bob_agent.params import AgentParams
 from bob_interfaces.validation import INT64_MAX, ParameterError, one_line
 from bob_sim import cli
 from bob_sim.commands import run as run_command
-from bob_sim.commands.scenario_args import SHORTCUTS
+from bob_sim.commands.scenario_args import SHORTCUTS, add_scenario_options, overrides_from
 from bob_sim.experiments.grid import MAX_POINTS, parse_axis, points
 from bob_sim.ros import orchestrator
 from bob_sim.scenario import Scenario, load_scenario
@@ -406,6 +407,18 @@ def test_bob_fleet_refuses_bad_arguments_before_starting_anything(extra: list[st
             assert code == 2 and stdout == "" and not recorder.scenarios
             assert_one_line_naming(stderr, "bob-fleet", argv)
             assert not out.exists()
+
+
+def test_set_keys_become_section_names_and_the_last_one_wins() -> None:
+    parser = argparse.ArgumentParser()
+    add_scenario_options(parser)
+    args = parser.parse_args(["--replicas", "2", "--set", "replicas=3", "--set", "arena=1e1", "--set", "k_fast=~"])
+    assert overrides_from(args) == {"run.replicas": 3, "world.arena": 10.0, "fleet.k_fast": None}
+
+
+def test_parameter_errors_print_on_one_line() -> None:
+    assert str(ParameterError("a\nb", "c\u2028d", "x\ty")) == "a\\nb='c\\u2028d': x\\ty"
+    assert str(ParameterError("n", list(range(10**6)), "short")) == "n=[0, 1, 2, 3, 4, 5, ...]: short"
 
 
 # --- the sweep's --grid parser ----------------------------------------------------------------------------

@@ -57,10 +57,10 @@ def check_int(name: str, value: object, low: int | None = None, high: int | None
     if isinstance(value, float) and not value.is_integer():  # also nan and inf
         raise ParameterError(name, value, allowed)
     number = int(value)
-    if not -INT64_MAX - 1 <= number <= INT64_MAX:
-        raise ParameterError(name, value, f"{allowed} that fits in 64 bits")
     if (low is not None and number < low) or (high is not None and number > high):
         raise ParameterError(name, value, allowed)
+    if not -INT64_MAX - 1 <= number <= INT64_MAX:
+        raise ParameterError(name, value, f"{allowed} that fits in 64 bits")
     return number
 
 
