@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from bob_agent.node import PARAMETERS
+
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = {"bob_agent": ROOT / "src" / "bob_agent", "bob_interfaces": ROOT / "interfaces" / "bob_interfaces"}
 # Declared though never imported by name: rclpy reads /clock (rosgraph_msgs) when use_sim_time is set,
@@ -44,3 +46,9 @@ def test_the_agent_setup_installs_both_console_scripts_and_requires_nothing_from
     assert ast.literal_eval(keywords["install_requires"]) == ["setuptools"]
     scripts = ast.literal_eval(keywords["entry_points"])["console_scripts"]
     assert scripts == ["bob-agent = bob_agent.node:main", "bob-agent-lifecycle = bob_agent.lifecycle:main"]
+
+
+def test_deploy_md_documents_every_agent_parameter() -> None:
+    rows = [line for line in (ROOT / "docs" / "DEPLOY.md").read_text().splitlines() if line.startswith("| `")]
+    documented = {name.strip(" `") for row in rows for name in row.split("|")[1].split(",")}
+    assert set(PARAMETERS) <= documented, set(PARAMETERS) - documented
