@@ -35,7 +35,7 @@ class Findings:
 
 
 def fmt(e: Estimate) -> str:
-    return f"{e.mean:.3f} ± {e.se:.3f}" if not math.isnan(e.se) else f"{e.mean:.3f} (1 replica)"
+    return f"{e.mean:.3f} ± {e.se:.2g}" if not math.isnan(e.se) else f"{e.mean:.3f} (1 replica)"
 
 
 def count_verdict(hits: int, total: int) -> str:

@@ -128,7 +128,7 @@ def cost_section(sections: dict[str, str], bench: dict | None) -> str:
         "independent, so wall time is core time divided by the number of Dask workers, as long as there are "
         "more tasks than workers):",
         "",
-        "| experiment | full-settings core-hours | wall hours on 2 workers | on 8 workers | on 32 workers |",
+        "| experiment | full-settings core-hours | wall hours, 2 workers | 8 workers | 32 workers (a core each) |",
         "|---|---|---|---|---|",
         *(
             f"| {n} | {c['full_core_s'] / 3600:.1f} | {c['full_core_s'] / 7200:.1f} | {c['full_core_s'] / 28800:.2f} "
@@ -136,6 +136,9 @@ def cost_section(sections: dict[str, str], bench: dict | None) -> str:
             for n, c in costs.items()
         ),
         f"| **all** | {total / 3600:.1f} | {total / 7200:.1f} | {total / 28800:.2f} | {total / 115200:.2f} |",
+        "",
+        f"The sections above took {sum(c['wall_s'] for c in costs.values()) / 60:.1f} min of wall time in all "
+        f"({sum(c['core_s'] for c in costs.values()) / 60:.1f} core-min of simulation).",
         "",
     ]
     if bench:
