@@ -48,15 +48,11 @@ def handle(args: argparse.Namespace) -> int:
     mode = "quick" if args.quick else "full"
     out = args.out or Path("results") / f"reproduce-{mode}"
     report_dir = args.report or out
+    load, cores = os.getloadavg()[0], os.cpu_count() or 1
     with cluster(args.scheduler, args.workers) as (address, workers):
-        info = RunInfo(
-            mode,
-            args.seed,
-            code_version(),
-            command(args, out, report_dir),
-            datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
-            f"{workers} Dask workers ({os.cpu_count()} cores on the client machine)",
-        )
+        started = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+        info = RunInfo(mode, args.seed, code_version(), command(args, out, report_dir), started,
+                       f"{workers} Dask workers", load, cores)  # fmt: skip
         for experiment in chosen:
             text = reproduce(experiment, mode, args.seed, out, report_dir, address, workers, args.resume)
             path = write_report(report_dir, info, {experiment.name: text})

@@ -29,6 +29,8 @@ class RunInfo:
     command: str
     generated: str
     workers: str
+    load: float  # the 1-minute load average when the invocation started
+    cores: int
 
 
 @dataclass(frozen=True)
@@ -88,7 +90,8 @@ def section(experiment: Experiment, mode: str, found: Findings, timing: Timing, 
         "|---|---|---|",
         *(f"| {c.text} | **{c.verdict}** | {c.numbers} |" for c in found.claims),
         "",
-        f"Measured: {timing.wall_s:.0f} s wall on {timing.workers} workers, {timing.core_s:.0f} core-s of simulation "
+        f"Measured (this invocation): {timing.wall_s:.0f} s wall on {timing.workers} workers, "
+        f"{timing.core_s:.0f} core-s of simulation "
         f"over {timing.runs} runs ({1e6 * timing.core_s / (timing.runs * timing.steps):.1f} µs per step). "
         f"The full settings ({len(experiment.full.points)} points x {experiment.full.replicas} replicas x "
         f"{experiment.full.steps:,} steps) would take about {cost['full_core_s'] / 3600:.1f} core-hours.",
@@ -110,6 +113,12 @@ def header(info: RunInfo) -> str:
             f"- Seed: {info.seed} (replica r of every point uses the run key of (seed, r))",
             f"- Code version: {info.version}",
             f"- Generated: {info.generated} on {info.workers}",
+            f"- Load average when started: {info.load:.1f} on {info.cores} cores"
+            + (
+                "; other work shared the machine, so the measured times are pessimistic"
+                if info.load > info.cores / 2
+                else ""
+            ),
             "- Verdicts: a difference counts when it exceeds two combined standard errors; a trend is a Spearman rank "
             "correlation >= 0.8; a density boundary agrees within a factor of 2. With few replicas and short runs "
             "(quick mode) optima are noisy: the tables give every grid value within noise of each optimum.",
