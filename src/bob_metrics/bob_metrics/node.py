@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 from geometry_msgs.msg import PoseArray
+from rclpy.duration import Duration
 from rclpy.node import Node
 from std_msgs.msg import Float64, String, UInt32MultiArray
 
@@ -111,6 +112,10 @@ class MetricsNode(Node):
             )
         if self.last == self.steps:
             self.finish()
+            # The last values must reach their readers (bob-fleet --record's recorder) before this
+            # process exits: a bag was seen to miss them otherwise. Without readers this returns at once.
+            for publisher in (self.xi_pub, self.theta_pub):
+                publisher.wait_for_all_acked(Duration(seconds=1.0))
 
     def finish(self) -> None:
         if self.finished:

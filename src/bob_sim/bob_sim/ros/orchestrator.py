@@ -6,10 +6,12 @@ readiness, progress, dead nodes and its summary as JSON lines; so does the metri
 """
 
 import argparse
+import contextlib
 import json
 import math
 import queue
 import signal
+import subprocess
 import sys
 import time
 from datetime import datetime
@@ -31,6 +33,7 @@ DEFAULT_STEPS = 2000
 # about 1 s every time and ran 45% faster. So small fleets get a process per buoy, larger ones groups.
 SOLO_UP_TO = 10
 GROUP_SIZE = 10
+RECORDER_DRAIN_S = 10.0  # how long a completed run waits for the recorder to take the last messages
 
 
 class Stop(Exception):
@@ -55,6 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--max-restarts", type=int, default=3, metavar="R", help="restarts per agent process (default: 3)"
     )
     parser.add_argument("--record-trajectory", action="store_true", help="save every step's positions")
+    parser.add_argument("--record", action="store_true", help="record the run as a rosbag2 bag in <run>/bag")
     parser.add_argument("--out", type=Path, metavar="DIR", help="run directory (default: results/fleet-<time>)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     return parser
@@ -78,6 +82,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ParameterError("--max-restarts", args.max_restarts, "an integer >= 0")
         if args.agents_per_process < 0:
             raise ParameterError("--agents-per-process", args.agents_per_process, "an integer >= 0 (0: automatic)")
+        if args.record and args.out is not None and (args.out / "bag").exists():
+            raise ParameterError("--out", str(args.out), "a run directory without a bag/ (--record never overwrites)")
         lease = DomainLease(args.domain_id)
     except ParameterError as error:
         print(f"bob-fleet: error: {error}", file=sys.stderr)
@@ -104,6 +110,7 @@ class FleetRun:
         self.dead: list[dict] = []
         self.restarts: list[dict] = []
         self.failure: str | None = None
+        self.recorder: Child | None = None
 
     # ---- files ----
 
@@ -120,8 +127,12 @@ class FleetRun:
             "record_trajectory": int(self.args.record_trajectory),
             "link_loss": float(self.args.link_loss),
             "link_delay": int(self.args.link_delay),
+            "clock_reader": "recorder" if self.args.record else "",  # step 1 waits for the recorder
         }
         params["/world"] = world
+        if self.args.record:
+            bag = {"scenario_file": world["scenario_file"], "bag_dir": str(self.dir / "bag"), "version": code_version()}
+            params["/recorder"] = bag
         params["/metrics"] = {
             "targets": sc.target_count,
             "sensing_radius": sc.world.sensing_radius,
@@ -165,6 +176,9 @@ class FleetRun:
             child = spawn(name, command, env, logs, None)
             child.ids = ids
             self.children.append(child)
+        if self.args.record:
+            self.recorder = spawn("recorder", [py, "-m", "bob_sim.ros.recorder", *ros], env, logs, None)
+            self.children.append(self.recorder)
 
     def run(self) -> int:
         params = self.write_inputs()
@@ -219,11 +233,20 @@ class FleetRun:
             if not metrics.alive() and self.metrics_done is None and self.events.empty():
                 self.failure = f"metrics process exited with status {metrics.process.returncode} (see {metrics.log})"
                 return
+            if self.recorder_lost():
+                return
             if self.args.restart and self.world_done is None:
                 self.restart_dead_agents()
             if time.monotonic() - last_line > (0.5 if sys.stderr.isatty() else 10.0):
                 last_line = time.monotonic()
                 self.show_progress()
+
+    def recorder_lost(self) -> bool:
+        """A recorder that exits before the first step would leave the world waiting for it: fail."""
+        if self.recorder is None or self.recorder.alive() or self.world_progress or self.world_done is not None:
+            return False
+        self.failure = f"recorder exited with status {self.recorder.process.returncode} (see {self.recorder.log})"
+        return True
 
     def restart_dead_agents(self) -> None:
         """Respawn agent processes that exited, up to --max-restarts each; their buoys rejoin with empty memory."""
@@ -293,7 +316,13 @@ class FleetRun:
 
     def finish_children(self) -> None:
         self.cpu = {child.name: child.cpu_seconds() for child in self.children}
-        killed = stop_all(self.children)
+        recorder = [self.recorder] if self.recorder else []
+        if recorder and self.failure is None and self.world_done and self.world_done.get("ok"):
+            # A completed run: the recorder closes the bag by itself once the last step is in.
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                self.recorder.process.wait(timeout=RECORDER_DRAIN_S)
+        # The recorder goes last, so it keeps recording until every other node has stopped.
+        killed = stop_all([c for c in self.children if c is not self.recorder]) + stop_all(recorder)
         if killed and not self.args.json:
             print(f"bob-fleet: killed after the grace period: {', '.join(killed)}", file=sys.stderr)
 
@@ -334,6 +363,8 @@ class FleetRun:
             "series": metrics.get("series"),
         }
         record["cpu_s"] = self.cpu_summary()
+        if self.args.record:
+            record["bag"] = self.bag_summary()
         for key in ("requested_rate", "max_lateness_s", "mean_lateness_s"):
             if key in world:
                 record[key] = world[key]
@@ -351,6 +382,12 @@ class FleetRun:
             "per_agent_node": agents / self.scenario.agents,
         }
 
+    def bag_summary(self) -> dict:
+        """Where the bag is and what the recorder wrote into it (from its bob.json)."""
+        info = _read_json(self.dir / "bag" / "bob.json")
+        keys = ("closed", "complete", "steps", "messages", "cpu_s", "recording_cpu_s")
+        return {"path": str(self.dir / "bag"), **{k: info[k] for k in keys if k in info}}
+
     def print_summary(self, result: dict) -> None:
         print(file=sys.stderr)
         status = "completed" if result["ok"] else f"FAILED: {result['failure']}"
@@ -366,6 +403,8 @@ class FleetRun:
         if result["dead_nodes"]:
             print(f"  dead nodes: {', '.join(d['node'] + ' @' + str(d['step']) for d in result['dead_nodes'])}")
         print(f"  results: {result['run_dir']}/run.json")
+        if "bag" in result:
+            print(f"  bag: {result['bag']['path']} ({result['bag'].get('messages', 'no')} messages)")
 
 
 def _read_json(path: Path) -> dict:

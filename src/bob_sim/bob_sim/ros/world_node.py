@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, UInt32MultiArray
@@ -45,6 +46,7 @@ PARAMETERS = {
     "progress_every": floating(1.0, "seconds between progress events", 0.05, 3600.0),
     "link_loss": floating(0.0, "probability that a beacon does not reach a buoy", 0.0, 0.999),
     "link_delay": integer(0, "largest delay of a beacon in steps (uniform 0..link_delay)", 0, 1000),
+    "clock_reader": text("", "a node whose /clock subscription step 1 waits for (bob-fleet --record: recorder)"),
 }
 
 
@@ -78,6 +80,7 @@ class WorldNode(Node):
         self.out_dir = Path(value["out_dir"]) if value["out_dir"] else None
         self.record = bool(value["record_trajectory"])
         self.progress_every = value["progress_every"]
+        self.clock_reader = value["clock_reader"]
         self.step_clock = messages.StepClock(value["seconds_per_step"])
         self.rate = value["rate"]
         self.rho, self.arena = sc.world.sensing_radius, sc.world.arena
@@ -155,7 +158,17 @@ class WorldNode(Node):
             *self.inbox_pubs,
             *(p for trio in self.target_pubs for p in trio),
         ]
-        return [p.topic_name for p in [*pubs, self.modes_pub] if p.get_subscription_count() == 0]
+        unmatched = [p.topic_name for p in [*pubs, self.modes_pub] if p.get_subscription_count() == 0]
+        if self.clock_reader and not self._clock_reader_matched():
+            unmatched.append(self.clock_pub.topic_name)
+        return unmatched
+
+    def _clock_reader_matched(self) -> bool:
+        """`clock_reader` (the recorder, which subscribes to /clock last, once it hears every topic it
+        records) has a /clock subscription, and /clock has matched every subscription known."""
+        readers = self.get_subscriptions_info_by_topic(self.clock_pub.topic_name)
+        known = any(reader.node_name == self.clock_reader for reader in readers)
+        return known and self.clock_pub.get_subscription_count() >= len(readers)
 
     # ---- inputs ----
 
@@ -381,6 +394,16 @@ class WorldNode(Node):
             if self.record and self.trajectory:
                 np.savez_compressed(self.out_dir / "trajectory.npz", positions=np.stack(self.trajectory))
         emit("done", **summary)
+        if ok:  # a completed run, still spinning (on_exit finishes with ok=False after teardown)
+            self._wait_for_acks()
+
+    def _wait_for_acks(self, seconds: float = 2.0) -> None:
+        """Let every reader acknowledge the last messages before this process exits: without it, the
+        metrics node (and a recorder) were seen to miss the last /swarm/modes, the metrics node then
+        never finishing. Bounded, as a dead node's reader never acknowledges."""
+        deadline = time.monotonic() + seconds
+        for publisher in self.publishers:
+            publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
 
     def summary(self, ok: bool = True) -> dict:
         record = {

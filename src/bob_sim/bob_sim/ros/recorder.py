@@ -1,0 +1,236 @@
+"""The recorder node (`bob-fleet --record`): writes the fleet's traffic into a rosbag2 bag as it runs.
+
+It subscribes, with the contract's reliability and durability and a deep buffer, to the fleet-wide
+topics (among them /swarm/agents and /swarm/targets: every buoy's and target's position at each step),
+each target's pose and cmd_vel, and each buoy's beacon, cmd_vel and mode, and writes the serialized
+messages as received (no deserialisation), so it stays cheap. Each buoy's own pose topic repeats its
+/swarm/agents entry and adds half as many messages again, so it is recorded only with the parameter
+`poses`.
+
+Readiness: /clock is subscribed last, once every other recorded topic has a publisher and every
+buoy's beacon and every target's cmd_vel hello (stamped step 0) has arrived, i.e. those writers have
+matched this node. The world waits for this node's /clock subscription (its parameter
+`clock_reader`) before step 1, so no step is lost. The hellos themselves are not recorded.
+
+Bag time: the sim time of the step a message belongs to (its header stamp; a beacon's step field;
+/swarm/modes' step; the k-th metrics value is step k; a mode, sent on change, takes the newest step
+seen). So the bag's timeline is the simulation's, equal to the stamps inside the messages and to the
+recorded /clock, whatever the wall-clock pace of the run; `ros2 bag play --rate R` replays R steps
+per second (1 s of sim time per step by default).
+
+The recorder finishes by itself once the last step is in (the metrics of step `steps` and a command
+of that step from every buoy alive then), or on SIGINT/SIGTERM; either way the bag is closed.
+"""
+
+import json
+import math
+import struct
+import sys
+import time
+from importlib import import_module
+from pathlib import Path
+
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile
+
+from bob_interfaces import messages, spinning, topics
+from bob_interfaces.ros_params import declare, floating, integer, text
+from bob_interfaces.validation import ParameterError
+from bob_sim.ros.bag import BagWriter
+from bob_sim.scenario import load_scenario
+from bob_sim.version import code_version
+
+PARAMETERS = {
+    "scenario_file": text("", "resolved scenario YAML (bob-fleet writes it)"),
+    "bag_dir": text("", "the bag directory to create; it must not exist"),
+    "poses": integer(0, "1: also record each buoy's pose topic (the same positions as /swarm/agents)", 0, 1),
+    "seconds_per_step": floating(1.0, "sim time per step", 1e-6, 1e6),
+    "version": text("", "the code version to record (bob-fleet passes its own; default: this process's)"),
+    "commit_every": floating(1.0, "seconds between commits to disk: what a SIGKILL can lose", 0.01, 3600.0),
+}
+FLEET = (topics.SWARM_AGENTS, topics.SWARM_TARGETS, topics.SWARM_MODES, topics.METRICS_XI, topics.METRICS_THETA)
+PER_TARGET = (topics.TARGET_POSE, topics.TARGET_CMD_VEL)  # cmd_vel last: its hello proves the pose matched too
+PER_BUOY = (topics.POSE, topics.CMD_VEL, topics.MODE, topics.BEACON)  # beacon last, for the same reason
+HEADERED = {"geometry_msgs/msg/PoseStamped", "geometry_msgs/msg/PoseArray", "geometry_msgs/msg/TwistStamped"}
+STEP_FIELD_FROM_END = 8 * (len(topics.BEACON_FIELDS) - 1)  # a beacon's data[1] (its step), from the end
+# Samples each subscription buffers while this process is busy (a commit, a CPU stall). With the
+# contract's depth of 10 a stall of 10 steps lost messages here (a 5-buoy fleet runs 160 steps/s).
+READER_DEPTH = 1000
+
+
+def recorded_topics(agents: int, targets: int, poses: bool = False) -> dict[str, tuple[str, QoSProfile]]:
+    """The recorded topics with type and QoS from the contract, in subscription order (/clock last)."""
+    contract = topics.contract(agents, targets)
+    names = [*FLEET]
+    names += [f"{topics.target_namespace(m)}/{name}" for m in range(targets) for name in PER_TARGET]
+    per_buoy = [name for name in PER_BUOY if poses or name != topics.POSE]
+    names += [f"{topics.buoy_namespace(i)}/{name}" for i in range(agents) for name in per_buoy]
+    return {name: contract[name] for name in [*names, topics.CLOCK]}
+
+
+def reader_qos(offered: QoSProfile) -> QoSProfile:
+    """The contract's reliability and durability, with a deeper reader history (it does not affect matching)."""
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=max(offered.depth, READER_DEPTH),
+        reliability=offered.reliability, durability=offered.durability,
+    )  # fmt: skip
+
+
+def message_class(msgtype: str) -> type:
+    package, _, name = msgtype.split("/")
+    return getattr(import_module(f"{package}.msg"), name)
+
+
+def header_ns(raw: bytes) -> int:
+    """The stamp (ns) of a little-endian CDR message whose first field is a builtin_interfaces/Time."""
+    sec, nanosec = struct.unpack_from("<iI", raw, 4)
+    return sec * messages.NS_PER_S + nanosec
+
+
+class RecorderNode(Node):
+    def __init__(self) -> None:
+        super().__init__("recorder")
+        value = declare(self, PARAMETERS)
+        for name in ("scenario_file", "bag_dir"):
+            if not value[name]:
+                raise ParameterError(name, "", "a path (bob-fleet --record sets it)")
+        bag_dir = Path(value["bag_dir"])
+        if bag_dir.exists():
+            raise ParameterError("bag_dir", str(bag_dir), "a path that does not exist yet")
+        sc = load_scenario(value["scenario_file"])
+        self.agents, self.steps = sc.agents, sc.run.steps
+        self.ns_per_step = messages.StepClock(value["seconds_per_step"]).ns_per_step
+        self.topics = recorded_topics(sc.agents, sc.target_count, bool(value["poses"]))
+        version = value["version"] or code_version()
+        run = {"seed": sc.run.seed, "config": sc.to_dict(), "version": version, "poses": bool(value["poses"])}
+        self.bag = BagWriter(bag_dir, self.topics, run)
+        self.started = time.monotonic()
+        self.newest = 0  # the newest step stamp seen (ns)
+        self.metric_counts = {topics.METRICS_XI: 0, topics.METRICS_THETA: 0}
+        self.cmd_ns = [0] * sc.agents  # each buoy's newest command stamp
+        self.final_modes: list[int] | None = None
+        self.hellos = {f"{topics.buoy_namespace(i)}/{topics.BEACON}" for i in range(sc.agents)}
+        self.hellos |= {f"{topics.target_namespace(m)}/{topics.TARGET_CMD_VEL}" for m in range(sc.target_count)}
+        self.heard: set[str] = set()
+        self.subs = {name: self._subscribe(name) for name in self.topics if name != topics.CLOCK}
+        self.ready_at: float | None = None
+        self.ready_cpu = 0.0
+        self.finished = False
+        self.create_timer(0.05, self.on_watch)
+        self.create_timer(value["commit_every"], self.bag.commit)
+
+    # ---- subscriptions: one writer callback per topic ----
+
+    def _subscribe(self, name: str):
+        msgtype, qos = self.topics[name]
+        callback = self._callback(name, msgtype)
+        return self.create_subscription(message_class(msgtype), name, callback, reader_qos(qos), raw=True)
+
+    def _callback(self, name: str, msgtype: str):
+        connection = self.bag.connections[name]
+        if name in self.metric_counts:
+
+            def on_metric(raw: bytes) -> None:
+                self.metric_counts[name] += 1
+                self.bag.write(connection, self.metric_counts[name] * self.ns_per_step, raw)
+
+            return on_metric
+        if name == topics.SWARM_MODES:
+            return lambda raw: self._write_stamped(connection, self._on_modes(raw), raw, name)
+        if msgtype == "std_msgs/msg/Float64MultiArray":  # a beacon
+            return lambda raw: self._write_stamped(connection, self._beacon_ns(raw), raw, name)
+        if msgtype == "std_msgs/msg/UInt8":  # a mode, on change
+            return lambda raw: self.bag.write(connection, self.newest, raw)
+        buoy = name.startswith("/bob_") and name.endswith(f"/{topics.CMD_VEL}")
+        if buoy:
+            index = int(name[len("/bob_") : -len(topics.CMD_VEL) - 1])
+
+            def on_command(raw: bytes) -> None:
+                ns = header_ns(raw)
+                self.cmd_ns[index] = max(self.cmd_ns[index], ns)
+                self._write_stamped(connection, ns, raw, name)
+
+            return on_command
+        assert msgtype in HEADERED or name == topics.CLOCK, msgtype
+        return lambda raw: self._write_stamped(connection, header_ns(raw), raw, name)
+
+    def _write_stamped(self, connection, ns: int, raw: bytes, name: str) -> None:
+        if ns <= 0:  # a readiness hello (step 0): proof that this writer matched us, not part of the run
+            self.heard.add(name)
+            return
+        if ns > self.newest:
+            self.newest = ns
+        self.bag.write(connection, ns, raw)
+
+    def _beacon_ns(self, raw: bytes) -> int:
+        """The beacon's own step as a stamp; the newest step seen if the field is not a step number."""
+        if len(raw) >= 4 + STEP_FIELD_FROM_END + 8:
+            step = struct.unpack_from("<d", raw, len(raw) - STEP_FIELD_FROM_END)[0]
+            if math.isfinite(step) and step >= 0 and step.is_integer():
+                return int(step) * self.ns_per_step
+        return self.newest
+
+    def _on_modes(self, raw: bytes) -> int:
+        """/swarm/modes = [step, mode of each buoy] (uint32, at the end): its stamp; keeps the last step's."""
+        values = struct.unpack_from(f"<{self.agents + 1}I", raw, len(raw) - 4 * (self.agents + 1))
+        if values[0] == self.steps:
+            self.final_modes = list(values[1:])
+        return values[0] * self.ns_per_step
+
+    # ---- readiness and completion ----
+
+    def on_watch(self) -> None:
+        if self.ready_at is None:
+            matched = all(sub.get_publisher_count() > 0 for sub in self.subs.values())
+            if matched and self.hellos <= self.heard:
+                self.subs[topics.CLOCK] = self._subscribe(topics.CLOCK)
+                self.ready_at, self.ready_cpu = time.monotonic(), time.process_time()
+                self.emit("recorder_ready", startup_s=self.ready_at - self.started, topics=len(self.topics))
+        elif not self.finished and self._all_in():
+            self.finish()
+
+    def _all_in(self) -> bool:
+        """The last step's metrics are in, and a command of that step from every buoy alive at it."""
+        if self.final_modes is None or min(self.metric_counts.values()) < self.steps:
+            return False
+        last = self.steps * self.ns_per_step
+        return all(ns >= last for ns, mode in zip(self.cmd_ns, self.final_modes, strict=False) if mode != topics.DEAD)
+
+    def finish(self) -> None:
+        """Close the bag (idempotent): on completion, on a signal, or when the node is destroyed."""
+        if self.finished:
+            return
+        self.finished = True
+        cpu = time.process_time()
+        summary = {
+            "steps": self.newest // self.ns_per_step,
+            "complete": self._all_in(),
+            "cpu_s": cpu,  # the process so far, start-up included
+            "recording_cpu_s": cpu - self.ready_cpu if self.ready_at else 0.0,  # from readiness to the end
+        }
+        self.bag.close(summary)
+        self.emit("recorder_done", **summary)
+
+    def destroy_node(self) -> None:
+        self.finish()  # before rcl teardown, which has been seen to hang
+        super().destroy_node()
+
+    @staticmethod
+    def emit(event: str, **fields: object) -> None:
+        print(json.dumps({"event": event, **fields}), flush=True)
+
+
+def main(args: list[str] | None = None) -> int:
+    nodes: list[RecorderNode] = []
+
+    def make() -> list[RecorderNode]:
+        nodes.append(RecorderNode())
+        return nodes
+
+    return spinning.run(
+        "bob-recorder", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish()
+    )
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,134 @@
+"""`bob-fleet --record` on real fleets: the bag replays the run and its metrics, and survives interruptions."""
+
+import json
+import os
+import signal
+import time
+from pathlib import Path
+
+import pytest
+from conftest import run_fleet, start_fleet, wait_for_json
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_typestore
+
+from bob_interfaces import topics
+from bob_metrics.metrics import TrackingMetrics
+from bob_sim.ros.bag import bag_qos
+from bob_sim.ros.recorder import recorded_topics
+
+AGENTS, TARGETS, STEPS = 5, 2, 200
+SMALL = ["--agents", str(AGENTS), "--k", "2", "--targets", str(TARGETS), "--arena", "8", "--record"]
+NS = 1_000_000_000  # one step of sim time
+STORE = get_typestore(Stores.ROS2_JAZZY)
+PER_STEP = [name for name in recorded_topics(AGENTS, TARGETS) if not name.endswith(f"/{topics.MODE}")]
+
+
+def read_bag(path: Path) -> dict[str, list[tuple[int, object]]]:
+    """Every topic's (bag time, deserialised message) in bag order; an empty list for a silent topic."""
+    with Reader(path) as reader:
+        messages: dict[str, list] = {c.topic: [] for c in reader.connections}
+        for connection, stamp, raw in reader.messages():
+            messages[connection.topic].append((stamp, STORE.deserialize_cdr(raw, connection.msgtype)))
+    return messages
+
+
+def steps_of(records: list[tuple[int, object]]) -> list[int]:
+    return [stamp // NS for stamp, _ in records]
+
+
+def recompute(bag: dict[str, list], radius: float) -> list[tuple[float, float]]:
+    """Xi and Theta after each step, from the recorded snapshots and modes paired by step (as the metrics node)."""
+    agents = {stamp // NS: [(p.position.x, p.position.y) for p in m.poses] for stamp, m in bag[topics.SWARM_AGENTS]}
+    targets = {stamp // NS: [(p.position.x, p.position.y) for p in m.poses] for stamp, m in bag[topics.SWARM_TARGETS]}
+    modes = {int(m.data[0]): [int(x) for x in m.data[1:]] for _, m in bag[topics.SWARM_MODES]}
+    metrics, running = TrackingMetrics(TARGETS), []
+    for step in sorted(modes):
+        live = [p for p, mode in zip(agents[step], modes[step], strict=True) if mode != topics.DEAD]
+        covered = [any((tx - x) ** 2 + (ty - y) ** 2 <= radius * radius for x, y in live) for tx, ty in targets[step]]
+        metrics.record(covered, [mode == topics.TRACK for mode in modes[step] if mode != topics.DEAD])
+        running.append((metrics.xi, metrics.theta))
+    return running
+
+
+def test_a_recorded_bag_holds_every_step_and_reproduces_the_metrics(tmp_path: Path) -> None:
+    run_dir = tmp_path / "run"
+    result = run_fleet(run_dir, *SMALL, "--steps", str(STEPS), "--seed", "3")
+    assert result["ok"] and result["steps"] == STEPS
+    assert result["bag"]["path"] == str(run_dir / "bag") and result["bag"]["closed"] and result["bag"]["complete"]
+    bag = read_bag(run_dir / "bag")
+
+    expected = recorded_topics(AGENTS, TARGETS)
+    with Reader(run_dir / "bag") as reader:
+        assert {c.topic: c.msgtype for c in reader.connections} == {n: t for n, (t, _) in expected.items()}
+        for connection in reader.connections:
+            assert connection.ext.offered_qos_profiles == [bag_qos(expected[connection.topic][1])]
+    for name in PER_STEP:  # one message per step, stamped with it, in order
+        assert steps_of(bag[name]) == list(range(1, STEPS + 1)), name
+    for i in range(AGENTS):
+        assert bag[f"{topics.buoy_namespace(i)}/{topics.MODE}"], f"no mode of buoy {i}"
+        for stamp, beacon in bag[f"{topics.buoy_namespace(i)}/{topics.BEACON}"]:
+            assert (beacon.data[0], beacon.data[1]) == (i, stamp // NS)  # sender, and its step = the bag time
+    for name, records in bag.items():
+        if expected[name][0] in ("geometry_msgs/msg/PoseStamped", "geometry_msgs/msg/TwistStamped"):
+            assert all(m.header.stamp.sec * NS + m.header.stamp.nanosec == stamp for stamp, m in records), name
+
+    running = recompute(bag, result["config"]["world"]["sensing_radius"])
+    assert len(running) == STEPS and running[-1] == (result["xi"], result["theta"])
+    xis, thetas = ([m.data for _, m in bag[name]] for name in (topics.METRICS_XI, topics.METRICS_THETA))
+    published = list(zip(xis, thetas, strict=True))
+    assert published == running  # the metrics node's value at every step
+    assert 0 < result["xi"] < 1 and 0 < result["theta"] < 1  # the run did track: the comparison bites
+
+    info = json.loads((run_dir / "bag" / "bob.json").read_text())
+    assert info["seed"] == 3 and info["config"] == result["config"] and info["version"] == result["version"]
+    assert set(info["topics"]) == set(expected) and info["closed"] and info["steps"] == STEPS
+    assert info["messages"] == sum(len(records) for records in bag.values())
+
+
+def assert_contiguous_up_to(bag: dict[str, list], last: int) -> None:
+    """Every per-step topic holds steps 1..n without a gap, n <= `last` (the last /clock); the world's and
+    the nodes' topics reach at least `last` - 2 (a step under way), the metrics (which may lag) at least 1."""
+    for name in PER_STEP:
+        steps = steps_of(bag[name])
+        lowest = 1 if name in (topics.METRICS_XI, topics.METRICS_THETA) else last - 2
+        assert steps == list(range(1, len(steps) + 1)) and lowest <= len(steps) <= last, (name, steps[-3:], last)
+
+
+@pytest.mark.parametrize("fault", ["sigint_to_bob_fleet", "sigkill_to_the_world"])
+def test_an_interrupted_recording_leaves_a_closed_bag_up_to_the_last_step(tmp_path: Path, fault: str) -> None:
+    run_dir = tmp_path / "run"
+    fleet = start_fleet(run_dir, *SMALL, "--steps", "1000000")
+    info = wait_for_json(run_dir / "fleet.json")
+    time.sleep(1.5)
+    if fault == "sigint_to_bob_fleet":
+        fleet.send_signal(signal.SIGINT)
+    else:
+        os.kill(info["processes"]["world"]["pid"], signal.SIGKILL)
+    out, err = fleet.communicate(timeout=120)
+    assert fleet.returncode == (130 if fault == "sigint_to_bob_fleet" else 1), out[-2000:] + err[-2000:]
+    result = json.loads(out)
+    assert not result["ok"] and result["bag"]["closed"] and not result["bag"]["complete"]
+    bag = read_bag(run_dir / "bag")
+    last = len(bag[topics.CLOCK])
+    assert last > 10 and last == result["bag"]["steps"]
+    if fault == "sigint_to_bob_fleet":  # the world reported how far it got
+        assert result["steps"] - 1 <= last <= result["steps"]
+    assert_contiguous_up_to(bag, last)
+
+
+def test_a_killed_recorder_loses_only_what_was_not_yet_committed(tmp_path: Path) -> None:
+    run_dir = tmp_path / "run"
+    fleet = start_fleet(run_dir, *SMALL, "--steps", "1000000")
+    info = wait_for_json(run_dir / "fleet.json")
+    time.sleep(2.5)
+    os.kill(info["processes"]["recorder"]["pid"], signal.SIGKILL)
+    time.sleep(0.5)
+    fleet.send_signal(signal.SIGINT)
+    out, err = fleet.communicate(timeout=120)
+    assert fleet.returncode == 130, out[-2000:] + err[-2000:]
+    result = json.loads(out)
+    assert not result["bag"]["closed"] and not (run_dir / "bag" / "metadata.yaml").exists()
+    bag = read_bag(run_dir / "bag" / "bag.db3")  # the storage file opens without metadata.yaml
+    last = len(bag[topics.CLOCK])
+    assert 0 < last < result["steps"]  # committed once a second: at least the first second is in
+    assert_contiguous_up_to(bag, last)

@@ -1,0 +1,107 @@
+"""The rosbag2 writer of `bob-fleet --record` without a fleet: round trip, QoS, metadata, commits, refusals."""
+
+import json
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from rosbags.rosbag2 import Reader, WriterError
+from rosbags.typesys import Stores, get_typestore
+from std_msgs.msg import Float64MultiArray
+
+from bob_interfaces import messages, topics
+from bob_sim.ros.bag import BagWriter, bag_qos
+from bob_sim.ros.orchestrator import main as fleet_main
+from bob_sim.ros.recorder import recorded_topics
+from bob_sim.version import code_version
+
+BEACON = "/bob_1/beacon"
+RUN = {"seed": 7, "config": {"run": {"seed": 7}}, "version": code_version()}
+
+
+def beacon_bytes(step: int, x: float) -> bytes:
+    row = messages.BeaconRow(1, step, x, -2.5, (0.5, 0.25, step - 1), True)
+    return serialize_message(messages.beacon_rows_message([messages.beacon_values(row)]))
+
+
+def test_a_beacon_written_raw_deserialises_from_the_bag_with_its_connection_type(tmp_path: Path) -> None:
+    chosen = {BEACON: topics.contract(2, 1)[BEACON]}
+    bag = BagWriter(tmp_path / "bag", chosen, RUN)
+    bag.write(bag.connections[BEACON], 3_000_000_000, beacon_bytes(3, 1.5))
+    bag.close({"steps": 3})
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with Reader(tmp_path / "bag") as reader:
+        (connection,) = reader.connections
+        assert (connection.topic, connection.msgtype) == (BEACON, "std_msgs/msg/Float64MultiArray")
+        assert connection.ext.offered_qos_profiles == [bag_qos(topics.STEP_QOS)]
+        ((_, stamp, raw),) = list(reader.messages())
+    decoded = store.deserialize_cdr(raw, connection.msgtype)
+    assert stamp == 3_000_000_000
+    assert list(decoded.data) == [1.0, 3.0, 1.5, -2.5, 1.0, 0.5, 0.25, 2.0, 1.0]
+    assert [d.label for d in decoded.layout.dim] == ["beacon", ",".join(topics.BEACON_FIELDS)]
+    (row,) = messages.read_beacon_rows(deserialize_message(raw, Float64MultiArray))  # the same bytes, for rclpy
+    assert (row.sender, row.step, row.x, row.sighting, row.tracking) == (1, 3, 1.5, (0.5, 0.25, 2), True)
+
+
+def test_the_metadata_carries_seed_config_version_and_topics(tmp_path: Path) -> None:
+    chosen = recorded_topics(2, 1)
+    bag = BagWriter(tmp_path / "bag", chosen, RUN)
+    opened = json.loads((tmp_path / "bag" / "bob.json").read_text())
+    assert opened["seed"] == 7 and opened["config"] == RUN["config"] and not opened["closed"]
+    bag.write(bag.connections[BEACON], 1_000_000_000, beacon_bytes(1, 0.0))
+    bag.close({"steps": 1})
+    info = json.loads((tmp_path / "bag" / "bob.json").read_text())
+    assert info["version"] == code_version() and info["closed"] and info["messages"] == 1
+    assert list(info["topics"]) == list(chosen) and info["topics"][topics.SWARM_AGENTS]["qos"]["depth"] == 1000
+    assert info["message_counts"][BEACON] == 1 and info["message_counts"][topics.CLOCK] == 0
+    with Reader(tmp_path / "bag") as reader:
+        custom = reader.storage.metadata.custom
+    assert custom["bob.seed"] == "7" and json.loads(custom["bob.config"]) == RUN["config"]
+    assert custom["bob.version"] == code_version()
+
+
+def test_a_writer_killed_outright_keeps_what_it_committed(tmp_path: Path) -> None:
+    script = f"""
+import os, signal, sys
+sys.path.insert(0, {str(Path(__file__).parent)!r})
+from test_bag import BEACON, RUN, beacon_bytes
+from bob_interfaces import topics
+from bob_sim.ros.bag import BagWriter
+bag = BagWriter(__import__("pathlib").Path({str(tmp_path / "bag")!r}), {{BEACON: topics.contract(2, 1)[BEACON]}}, RUN)
+for step in range(1, 16):
+    bag.write(bag.connections[BEACON], step * 10**9, beacon_bytes(step, 0.0))
+    if step == 10:
+        bag.commit()
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert done.returncode == -signal.SIGKILL, done.stderr
+    assert not (tmp_path / "bag" / "metadata.yaml").exists()
+    assert not json.loads((tmp_path / "bag" / "bob.json").read_text())["closed"]
+    with Reader(tmp_path / "bag" / "bag.db3") as reader:  # the storage file opens on its own
+        stamps = [stamp for _, stamp, _ in reader.messages()]
+    assert stamps == [step * 10**9 for step in range(1, 11)]
+
+
+def test_a_bag_is_never_overwritten(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    BagWriter(tmp_path / "bag", recorded_topics(1, 1), RUN).close({})
+    with pytest.raises(WriterError):
+        BagWriter(tmp_path / "bag", recorded_topics(1, 1), RUN)
+    assert fleet_main(["--agents", "3", "--k", "2", "--record", "--out", str(tmp_path)]) == 2
+    error = capsys.readouterr().err
+    assert "--out" in error and str(tmp_path) in error and "bag" in error
+
+
+def test_recorded_topics_follow_the_contract_with_clock_last() -> None:
+    chosen = recorded_topics(3, 2)
+    contract = topics.contract(3, 2)
+    assert all(chosen[name] == contract[name] for name in chosen)
+    assert list(chosen)[-1] == topics.CLOCK
+    assert "/bob_2/beacon" in chosen and "/bob_2/inbox" not in chosen and "/target_1/contacts" not in chosen
+    names = list(chosen)
+    assert names.index("/bob_0/cmd_vel") < names.index("/bob_0/beacon")  # the hello topic comes last per buoy
+    assert "/bob_0/pose" not in chosen and "/bob_0/pose" in recorded_topics(3, 2, poses=True)
+    assert "/target_0/pose" in chosen
