@@ -131,6 +131,20 @@ def test_the_newest_row_per_sender_is_kept_and_expires_by_its_stamp() -> None:
     assert agent.rejected == {}
 
 
+def test_a_later_inbox_of_the_same_step_decides_it_again_from_the_perceived_state() -> None:
+    early, plain = core(), core()
+    rows = [row(1, 2, 0.5, 0.0, sighting=(2.0, 2.0, 2)), row(2, 2, 0.0, 0.5)]
+    for agent in (early, plain):
+        step(agent, 1, rows=[row(1, 1, 0.4, 0.0)])
+        agent.on_pose(pose(0.1, 0.0, 2))
+        agent.on_detections(detections([], 2))
+    first = command(early.on_inbox(inbox(row(9, 2))))  # an early, useless inbox (its row is rejected)
+    again = early.on_inbox(inbox(*rows))
+    assert command(again) == command(plain.on_inbox(inbox(*rows))) != first
+    assert early.state == plain.state and ModeChange(topics.TRACK) in again
+    assert command(step(early, 3)) == command(step(plain, 3))
+
+
 def test_a_held_beacon_counts_as_a_neighbour_until_it_expires() -> None:
     def commands(max_age: int) -> list[Command]:
         agent = core(beacon_max_age=max_age)

@@ -21,7 +21,10 @@ def test_an_agents_rejections_are_counted_per_reason_in_run_json(tmp_path: Path)
     out, err = fleet.communicate(timeout=300)
     assert fleet.returncode == 0, out[-3000:] + err[-2000:]
     result = json.loads(out)
-    assert result["ok"] and result["dead_nodes"] == []  # an injected inbox may make bob_1 decide early, no more
+    # An injected inbox makes bob_1 decide early; the world's inbox then decides the step again, so bob_1
+    # always answers (before that, a step could end without its command and bob_1 was declared dead).
+    # The world may still take the early command, so the run is not compared with the batch simulator.
+    assert result["ok"] and result["dead_nodes"] == []
     counts = result["rejected"]["agents"]["bob_1"]
     for reason in ("beacon_unknown_sender", "beacon_future", "beacon_own_id", "beacon_non_finite",
                    "pose_wrong_frame", "detections_outside_arena"):  # fmt: skip

@@ -87,7 +87,7 @@ class AgentCore:
         self.half = rules.arena / 2.0 * (1.0 + ARENA_SLACK)
         self.state: strategy.AgentState | None = None
         self.perceived: int | None = None  # the step of the last perception
-        self.decided: int | None = None  # the step of the last decision
+        self.perceived_state: strategy.AgentState | None = None  # the state right after that perception
         self.now: int | None = None  # the latest step known (pose stamps, or the clock in timer mode)
         self.pending: dict[int, dict[str, object]] = {}  # event mode: step -> pose / detections
         self.latest_pose: tuple[int, float, float] | None = None  # timer mode
@@ -228,7 +228,7 @@ class AgentCore:
             self.state = replace(self.state, x=x, y=y)
         recorded = self.state.tracking
         self.state = strategy.perceive(self.state, detections, step, self.params)
-        self.perceived = step
+        self.perceived, self.perceived_state = step, self.state
         self.pending = {s: v for s, v in self.pending.items() if s > step}
         seen = self.state.sighting
         return [BeaconRow(self.buoy_id, step, x, y, (seen.x, seen.y, seen.time) if seen else None, recorded)]
@@ -246,13 +246,15 @@ class AgentCore:
         return beacons
 
     def _decide(self) -> list[Output]:
-        if self.state is None or self.perceived is None or self.decided == self.perceived:
+        """Decide the perceived step from the beacons held now. A second inbox in the same step decides it
+        again from the perceived state, so the newest information wins and an early (or spoofed) inbox
+        cannot leave the step without the command that the full inbox gives."""
+        if self.perceived_state is None:
             return []
-        step = self.perceived
-        neighbours = strategy.nearest_neighbours(self.state, self.usable_beacons(step), self.params.k)
+        step, perceived = self.perceived, self.perceived_state
+        neighbours = strategy.nearest_neighbours(perceived, self.usable_beacons(step), self.params.k)
         key, stream = self.draws
-        self.state = strategy.decide(self.state, neighbours, self.params, lambda: uniform(key, stream, step, 0))
-        self.decided = step
+        self.state = strategy.decide(perceived, neighbours, self.params, lambda: uniform(key, stream, step, 0))
         vx, vy = self.state.vx * self.speed_scale, self.state.vy * self.speed_scale
         if not (math.isfinite(vx) and math.isfinite(vy)):
             self.reject("command_non_finite")  # overflow from extreme inputs: hold still instead

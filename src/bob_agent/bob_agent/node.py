@@ -2,7 +2,8 @@
 
 Inputs are only what a buoy has: its pose, its detections and the beacons its radio received (the
 inbox). Each step it perceives (pose + detections of the step) and broadcasts its beacon, then on its
-inbox picks its k nearest among the fresh beacons it holds, decides, and commands a velocity. Rejected
+inbox picks its k nearest among the fresh beacons it holds, decides, and commands a velocity (a later
+inbox of the same step decides it again, from the perceived state). Rejected
 inputs are counted per reason and published (JSON) on `rejected`. Time is ROS time only (sim time in
 simulation): the step of a message is its stamp divided by seconds_per_step.
 
