@@ -55,7 +55,7 @@ class Rules:
         check_float("arena", self.arena, 0.0)
         check_int("beacon_max_age", self.beacon_max_age, 0)
         check_float("metres_per_unit", self.metres_per_unit, 0.0, low_open=True)
-        check_float("seconds_per_step", self.seconds_per_step, 0.0, low_open=True)
+        check_float("seconds_per_step", self.seconds_per_step, 1e-9)  # stamps are whole nanoseconds
 
 
 @dataclass(frozen=True)
@@ -147,7 +147,7 @@ class AgentCore:
         if self.rules.timed:
             self.latest_pose = (step, x, y)
             return []
-        return self._hold(step, "pose", (x, y), "pose")
+        return self._hold(step, "pose", (x, y))
 
     def on_detections(self, msg: PoseArray) -> list[Output]:
         got = self._read(
@@ -164,14 +164,15 @@ class AgentCore:
         if self.rules.timed:
             self.fresh_detections = points
             return []
-        return self._hold(step, "detections", points, "detections")
+        return self._hold(step, "detections", points)
 
-    def _hold(self, step: int, key: str, value: object, kind: str) -> list[Output]:
+    def _hold(self, step: int, kind: str, value: object) -> list[Output]:
+        """Event mode: keep a pose or detections until its partner of the same step arrives, then perceive."""
         if step not in self.pending and len(self.pending) >= MAX_PENDING_STEPS:
             self.reject(f"{kind}_backlog")
             return []
         got = self.pending.setdefault(step, {})
-        got[key] = value
+        got[kind] = value
         if "pose" not in got or "detections" not in got:
             return []
         self.now = max(step, self.now or 0)
