@@ -3,6 +3,7 @@
 import json
 import os
 import signal
+import threading
 import time
 from pathlib import Path
 
@@ -13,6 +14,7 @@ from rosbags.typesys import Stores, get_typestore
 
 from bob_interfaces import topics
 from bob_metrics.metrics import TrackingMetrics
+from bob_sim.ros import orchestrator
 from bob_sim.ros.bag import bag_qos
 from bob_sim.ros.recorder import recorded_topics
 
@@ -83,6 +85,29 @@ def test_a_recorded_bag_holds_every_step_and_reproduces_the_metrics(tmp_path: Pa
     assert info["seed"] == 3 and info["config"] == result["config"] and info["version"] == result["version"]
     assert set(info["topics"]) == set(expected) and info["closed"] and info["steps"] == STEPS
     assert info["messages"] == sum(len(records) for records in bag.values())
+
+
+def test_the_world_waits_for_a_late_recorder(tmp_path: Path) -> None:
+    """The recorder is frozen for 3 s after spawning: step 1 must wait for it, and the bag lose nothing."""
+
+    class LateRecorder(orchestrator.FleetRun):
+        def start(self, params: Path) -> None:
+            super().start(params)
+            os.kill(self.recorder.pid, signal.SIGSTOP)
+            threading.Timer(3.0, os.kill, (self.recorder.pid, signal.SIGCONT)).start()
+
+    run_dir = tmp_path / "run"
+    args = orchestrator.build_parser().parse_args([*SMALL, "--steps", "100", "--out", str(run_dir), "--json"])
+    lease = orchestrator.DomainLease()
+    try:
+        assert LateRecorder(orchestrator.scenario_from(args), args, lease.domain_id).run() == 0
+    finally:
+        lease.release()
+    result = json.loads((run_dir / "run.json").read_text())
+    assert result["ok"] and result["startup_s"] >= 2.0 and result["bag"]["complete"]  # normally ready in 0.3 s
+    bag = read_bag(run_dir / "bag")
+    for name in PER_STEP:
+        assert steps_of(bag[name]) == list(range(1, 101)), name
 
 
 def assert_contiguous_up_to(bag: dict[str, list], last: int) -> None:
