@@ -15,7 +15,7 @@ from std_msgs.msg import Float64MultiArray
 from bob_interfaces import messages, topics
 from bob_sim.ros.bag import BagWriter, bag_qos
 from bob_sim.ros.orchestrator import main as fleet_main
-from bob_sim.ros.recorder import recorded_topics
+from bob_sim.ros.recorder import beacon_step, header_ns, modes_values, recorded_topics
 from bob_sim.version import code_version
 
 BEACON = "/bob_1/beacon"
@@ -93,6 +93,19 @@ def test_a_bag_is_never_overwritten(tmp_path: Path, capsys: pytest.CaptureFixtur
     assert fleet_main(["--agents", "3", "--k", "2", "--record", "--out", str(tmp_path)]) == 2
     error = capsys.readouterr().err
     assert "--out" in error and str(tmp_path) in error and "bag" in error
+
+
+def test_the_recorder_reads_stamps_from_serialized_bytes_and_survives_other_shapes() -> None:
+    assert beacon_step(beacon_bytes(17, 3.0)) == 17
+    inbox = serialize_message(messages.beacon_rows_message([[0, 5, 0, 0, 0, 0, 0, 0, 0], [2, 6, 0, 0, 0, 0, 0, 0, 0]]))
+    assert beacon_step(inbox) == 6  # the last row's step
+    odd = serialize_message(Float64MultiArray(data=[1.0, 0.5]))
+    assert beacon_step(odd) is None and beacon_step(serialize_message(Float64MultiArray())) is None
+    modes = serialize_message(messages.modes_message(42, [0, 1, 255]))
+    assert modes_values(modes, 3) == (42, 0, 1, 255)
+    assert modes_values(modes, 2) is None and modes_values(modes, 30) is None
+    stamp = messages.StepClock(0.5).stamp(7)
+    assert header_ns(serialize_message(messages.twist_stamped(0.1, 0.2, stamp))) == 3_500_000_000
 
 
 def test_recorded_topics_follow_the_contract_with_clock_last() -> None:

@@ -87,6 +87,24 @@ def header_ns(raw: bytes) -> int:
     return sec * messages.NS_PER_S + nanosec
 
 
+def beacon_step(raw: bytes) -> int | None:
+    """The step field of a serialized beacon (data[1] of its row, the doubles ending the message)."""
+    if len(raw) < 4 + STEP_FIELD_FROM_END + 8:
+        return None
+    step = struct.unpack_from("<d", raw, len(raw) - STEP_FIELD_FROM_END)[0]
+    return int(step) if math.isfinite(step) and step >= 0 and step.is_integer() else None
+
+
+def modes_values(raw: bytes, agents: int) -> tuple[int, ...] | None:
+    """[step, mode of each buoy] of a serialized /swarm/modes (uint32s ending the message, after their
+    count); None for another shape."""
+    count = agents + 1
+    start = len(raw) - 4 * count
+    if start < 8 or struct.unpack_from("<I", raw, start - 4)[0] != count:
+        return None
+    return struct.unpack_from(f"<{count}I", raw, start)
+
+
 class RecorderNode(Node):
     def __init__(self) -> None:
         super().__init__("recorder")
@@ -163,16 +181,15 @@ class RecorderNode(Node):
         self.bag.write(connection, ns, raw)
 
     def _beacon_ns(self, raw: bytes) -> int:
-        """The beacon's own step as a stamp; the newest step seen if the field is not a step number."""
-        if len(raw) >= 4 + STEP_FIELD_FROM_END + 8:
-            step = struct.unpack_from("<d", raw, len(raw) - STEP_FIELD_FROM_END)[0]
-            if math.isfinite(step) and step >= 0 and step.is_integer():
-                return int(step) * self.ns_per_step
-        return self.newest
+        """The beacon's own step as a stamp; the newest step seen if it has none."""
+        step = beacon_step(raw)
+        return self.newest if step is None else step * self.ns_per_step
 
     def _on_modes(self, raw: bytes) -> int:
-        """/swarm/modes = [step, mode of each buoy] (uint32, at the end): its stamp; keeps the last step's."""
-        values = struct.unpack_from(f"<{self.agents + 1}I", raw, len(raw) - 4 * (self.agents + 1))
+        """The stamp of a /swarm/modes message (the newest step seen if malformed); keeps the last step's."""
+        values = modes_values(raw, self.agents)
+        if values is None:
+            return self.newest
         if values[0] == self.steps:
             self.final_modes = list(values[1:])
         return values[0] * self.ns_per_step
