@@ -202,6 +202,10 @@ def test_the_command_writes_png_csv_and_report_sections(tmp_path: Path, monkeypa
     assert "| Without memory (t_mem = 0)" in text and "| The optimum is at k_s = k_f = 10." in text
     assert "| split-k |" in text and "| **all** |" in text
 
+    assert main([*args, "--figure", "all", "--resume"]) == 0  # nothing left to run: the same rows, re-plotted
+    assert len((out / "memory" / "results.jsonl").read_text().splitlines()) == 2 * 6
+    assert (out / "memory" / "wall.json").exists()
+
     report_only = report / "REPORT.md"
     before = report_only.read_text().split("<!-- section: split-k -->")[1].split("<!-- end -->")[0]
     assert main([*args, "--figure", "memory", "--out", str(tmp_path / "again")]) == 0

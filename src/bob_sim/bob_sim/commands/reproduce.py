@@ -3,6 +3,7 @@
 import argparse
 import contextlib
 import csv
+import json
 import os
 import shlex
 import sys
@@ -20,6 +21,8 @@ from bob_sim.experiments.report import RunInfo, Timing, section, write_report
 from bob_sim.experiments.sweep import run_sweep
 from bob_sim.scenario.model import MAX_SEED
 from bob_sim.version import code_version
+
+WALL = "wall.json"  # the sweep's wall seconds so far, summed over resumed invocations
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -100,6 +103,8 @@ def reproduce(
 
     settings = experiment.settings(mode == "quick")
     overrides = {**experiment.overrides, "run.steps": settings.steps, "run.seed": seed}
+    record = out / experiment.name / WALL
+    before = json.loads(record.read_text())["wall_s"] if resume and record.exists() else 0.0
     started = time.perf_counter()
     with tqdm(unit="run", file=sys.stderr, dynamic_ncols=True, desc=experiment.name) as bar:
 
@@ -118,7 +123,8 @@ def reproduce(
             resume,
             progress,
         )
-    wall = time.perf_counter() - started
+    wall = before + time.perf_counter() - started
+    record.write_text(json.dumps({"wall_s": wall}) + "\n")
     points = aggregate(rows, experiment.keys)
     figures = report_dir / "figures"
     write_points(figures / f"{experiment.name}.csv", points, settings.steps, seed)

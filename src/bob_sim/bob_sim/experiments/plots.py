@@ -17,8 +17,8 @@ from bob_sim.experiments.analysis import Estimate, series, where
 from bob_sim.experiments.claims import PAPER_HIGH_DENSITY, PAPER_LOW_DENSITY, Findings, composition, density
 
 DPI = 80
-XI = "tracking performance Ξ (fraction of time covered)"
-THETA = "engagement ratio Θ (fraction of agent-time tracking)"
+XI = "tracking performance Ξ (fraction)"
+THETA = "engagement ratio Θ (fraction)"
 K = "neighbours k"
 T_MEM = "memory length t_mem (steps)"
 COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
@@ -49,7 +49,7 @@ def _figure(columns: int, title: str, width: float = 4.3) -> tuple[Figure, list[
     figure = Figure(figsize=(width * columns, 4.0), layout="constrained")
     FigureCanvasAgg(figure)
     axes = [figure.add_subplot(1, columns, i + 1) for i in range(columns)]
-    figure.suptitle(textwrap.fill(title, int(16 * width * columns)), fontsize=10)
+    figure.suptitle(textwrap.fill(title, int(11 * width * columns)), fontsize=10)
     for ax in axes:
         ax.grid(alpha=0.3)
     return figure, axes

@@ -90,7 +90,7 @@ def section(experiment: Experiment, mode: str, found: Findings, timing: Timing, 
         "|---|---|---|",
         *(f"| {c.text} | **{c.verdict}** | {c.numbers} |" for c in found.claims),
         "",
-        f"Measured (this invocation): {timing.wall_s:.0f} s wall on {timing.workers} workers, "
+        f"Measured: {timing.wall_s:.0f} s wall (summed over resumed invocations) on {timing.workers} workers, "
         f"{timing.core_s:.0f} core-s of simulation "
         f"over {timing.runs} runs ({1e6 * timing.core_s / (timing.runs * timing.steps):.1f} µs per step). "
         f"The full settings ({len(experiment.full.points)} points x {experiment.full.replicas} replicas x "
