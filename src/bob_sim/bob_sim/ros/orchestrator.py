@@ -349,8 +349,11 @@ class FleetRun:
             "rejoined_nodes": world.get("rejoined_nodes", []),
             "restarts": self.restarts,
             "link": {"loss": self.args.link_loss, "delay": self.args.link_delay},
-            "rejected": {"world": world.get("rejected", {}), "metrics": metrics.get("rejected", {}),
-                         "agents": metrics.get("agents_rejected", {})},  # fmt: skip
+            "rejected": {
+                "world": world.get("rejected", {}),
+                "metrics": metrics.get("rejected", {}),
+                "agents": metrics.get("agents_rejected", {}),
+            },
             "startup_s": world.get("startup_s"),
             "elapsed_s": elapsed,
             "domain_id": self.domain_id,
