@@ -10,18 +10,10 @@ readiness to the last step, so without start-up and closing), messages per step 
 import argparse
 import json
 import statistics
-import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
-
-def fleet(out: Path, *args: str) -> dict:
-    command = [sys.executable, "-m", "bob_sim.ros.orchestrator", *args, "--out", str(out), "--json"]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=1800)
-    if done.returncode != 0:
-        raise SystemExit(f"bob-fleet {' '.join(args)} failed:\n{done.stderr[-3000:]}")
-    return json.loads(done.stdout)
+from bench_fleet import fleet
 
 
 def main() -> None:

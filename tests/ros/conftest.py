@@ -2,6 +2,7 @@
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -57,6 +58,16 @@ def wait_for_json(path: Path, timeout: float = 120) -> dict:
         except (OSError, json.JSONDecodeError):
             time.sleep(0.1)
     raise AssertionError(f"{path} did not appear within {timeout} s")
+
+
+def kill_mid_run(fleet: subprocess.Popen, run_dir: Path, process: str, after: float, status: int) -> tuple[dict, dict]:
+    """SIGKILL `process` of a started fleet `after` s past readiness; (fleet.json, the run's result) once it ends."""
+    info = wait_for_json(run_dir / "fleet.json")
+    time.sleep(after)
+    os.kill(info["processes"][process]["pid"], signal.SIGKILL)
+    out, err = fleet.communicate(timeout=300)
+    assert fleet.returncode == status, out[-3000:] + err[-2000:]
+    return info, json.loads(out)
 
 
 def process_gone(pid: int) -> bool:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import PY, batch_result, domain_env, process_gone, run_fleet, start_fleet, wait_for_json
+from conftest import PY, batch_result, domain_env, kill_mid_run, process_gone, run_fleet, start_fleet, wait_for_json
 
 from bob_sim.engine.batch import BatchSimulation
 from bob_sim.ros import orchestrator
@@ -81,12 +81,7 @@ def test_handshake_waits_for_a_late_node(tmp_path: Path) -> None:
 def test_an_agent_killed_mid_run_is_declared_dead_and_the_run_completes(tmp_path: Path) -> None:
     run_dir = tmp_path / "run"
     fleet = start_fleet(run_dir, "--agents", "6", "--k", "2", "--arena", "8", "--steps", "1500", "--timeout", "2")
-    info = wait_for_json(run_dir / "fleet.json")
-    time.sleep(1.0)
-    os.kill(info["processes"]["bob_2"]["pid"], signal.SIGKILL)
-    out, err = fleet.communicate(timeout=300)
-    assert fleet.returncode == 0, out[-3000:] + err[-2000:]
-    result = json.loads(out)
+    _, result = kill_mid_run(fleet, run_dir, "bob_2", after=1.0, status=0)
     assert result["ok"] and result["steps"] == 1500
     assert [d["node"] for d in result["dead_nodes"]] == ["bob_2"]
     assert 0 < result["dead_nodes"][0]["step"] < 1500

@@ -1,13 +1,10 @@
 """Faults survived on a real fleet: a lossy, delayed link; an agent restarted; a dead world or metrics node."""
 
 import json
-import os
-import signal
-import time
 from pathlib import Path
 
 import pytest
-from conftest import batch_result, process_gone, run_fleet, start_fleet, wait_for_json
+from conftest import batch_result, kill_mid_run, process_gone, run_fleet, start_fleet
 
 SMALL = ["--agents", "8", "--k", "3", "--arena", "10", "--seed", "4"]
 
@@ -25,13 +22,7 @@ def test_a_lossy_delayed_link_is_seeded_and_changes_the_run(tmp_path: Path) -> N
 def test_a_killed_agent_is_restarted_and_rejoins(tmp_path: Path) -> None:
     run_dir = tmp_path / "run"
     args = [*SMALL, "--steps", "3000", "--timeout", "1", "--restart"]
-    fleet = start_fleet(run_dir, *args)
-    info = wait_for_json(run_dir / "fleet.json")
-    time.sleep(1.0)
-    os.kill(info["processes"]["bob_2"]["pid"], signal.SIGKILL)
-    out, err = fleet.communicate(timeout=300)
-    assert fleet.returncode == 0, out[-3000:] + err[-2000:]
-    result = json.loads(out)
+    _, result = kill_mid_run(start_fleet(run_dir, *args), run_dir, "bob_2", after=1.0, status=0)
     assert result["ok"] and result["steps"] == 3000
     assert [r["process"] for r in result["restarts"]] == ["bob_2"] and result["restarts"][0]["exit_status"] == -9
     [dead] = result["dead_nodes"]
@@ -43,13 +34,7 @@ def test_a_killed_agent_is_restarted_and_rejoins(tmp_path: Path) -> None:
 @pytest.mark.parametrize("victim", ["world", "metrics"])
 def test_a_dead_world_or_metrics_node_stops_the_run_and_keeps_what_was_recorded(tmp_path: Path, victim) -> None:
     run_dir = tmp_path / "run"
-    fleet = start_fleet(run_dir, *SMALL, "--steps", "1000000")
-    info = wait_for_json(run_dir / "fleet.json")
-    time.sleep(1.5)
-    os.kill(info["processes"][victim]["pid"], signal.SIGKILL)
-    out, err = fleet.communicate(timeout=60)
-    assert fleet.returncode == 1, out[-3000:] + err[-2000:]
-    result = json.loads(out)
+    info, result = kill_mid_run(start_fleet(run_dir, *SMALL, "--steps", "1000000"), run_dir, victim, 1.5, status=1)
     assert not result["ok"] and f"{victim} process exited" in result["failure"]
     assert result["steps"] > 0 and result["xi"] is not None
     assert all(process_gone(p["pid"]) for p in info["processes"].values())
