@@ -346,7 +346,7 @@ class Recorder:
 
     def simulate(self, scenario: Scenario, engine: str = "batch", show_progress: bool = False) -> dict:
         self.scenarios.append(scenario)
-        per_replica = [0.0] * scenario.run.replicas
+        per_replica = [0.0]  # not one per replica: the fuzz asks for billions of them
         return {
             "xi": 0.0, "theta": 0.0, "xi_per_replica": per_replica, "theta_per_replica": per_replica,
             "steps": scenario.run.steps, "replicas": scenario.run.replicas, "seed": scenario.run.seed,

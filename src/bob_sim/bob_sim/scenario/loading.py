@@ -89,7 +89,7 @@ def resolve_key(key: str, value: object) -> tuple[str, str]:
     defaults = default_config()
     if "." in key:
         section, name = key.split(".", 1)
-        if section in SECTIONS:
+        if section in SECTIONS and name and name.strip() == name:
             return section, name  # the name is checked with the section's parameters
     else:
         owners = [section for section in SECTIONS if key in defaults[section]]
