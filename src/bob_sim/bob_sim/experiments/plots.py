@@ -45,6 +45,13 @@ def mark(ax: Axes, xs: list, estimates: list[Estimate], at: object, colour: str)
     )
 
 
+def theta_xi(ax: Axes, theta: list[Estimate], xi: list[Estimate], **style) -> None:
+    """Xi against Theta along a curve, with error bars of ± one standard error on both."""
+    means = ([e.mean for e in theta], [e.mean for e in xi])
+    spreads = {"xerr": [e.spread for e in theta], "yerr": [e.spread for e in xi]}
+    ax.errorbar(*means, **spreads, marker="o", markersize=3, linewidth=0.8, elinewidth=0.6, **style)
+
+
 def _figure(columns: int, title: str, width: float = 4.3) -> tuple[Figure, list[Axes]]:
     figure = Figure(figsize=(width * columns, 4.0), layout="constrained")
     FigureCanvasAgg(figure)
@@ -73,18 +80,7 @@ def plot_k_sweep(points: list[dict], found: Findings, title: str, path: Path) ->
             band(xi_ax, xs, xi, color=colour, linestyle=style, label=label)
             band(theta_ax, xs, theta, color=colour, linestyle=style)
             mark(xi_ax, xs, xi, found.marks["optima"][f"{fast},{j}"], colour)
-            tx_ax.errorbar(
-                [e.mean for e in theta],
-                [e.mean for e in xi],
-                xerr=[e.spread for e in theta],
-                yerr=[e.spread for e in xi],
-                color=colour,
-                linestyle=style,
-                marker="o",
-                markersize=3,
-                linewidth=0.8,
-                elinewidth=0.6,
-            )
+            theta_xi(tx_ax, theta, xi, color=colour, linestyle=style)
     xi_ax.set(xlabel=K, ylabel=XI)
     theta_ax.set(xlabel=K, ylabel=THETA)
     tx_ax.set(xlabel=THETA, ylabel=XI, title="Θ-Ξ (k grows along each curve)")
@@ -93,19 +89,7 @@ def plot_k_sweep(points: list[dict], found: Findings, title: str, path: Path) ->
 
 
 def plot_memory(points: list[dict], found: Findings, title: str, path: Path) -> None:
-    figure, (xi_ax, theta_ax) = _figure(2, title)
-    for index, fast in enumerate(sorted({p["fleet.fast"] for p in points})):
-        curve = where(points, {"fleet.fast": fast})
-        xs, xi = series(curve, "agent.t_mem")
-        _, theta = series(curve, "agent.t_mem", "theta")
-        style = {"color": COLOURS[index], "linestyle": "-" if fast else "--", "label": composition(fast)}
-        band(xi_ax, xs, xi, **style)
-        band(theta_ax, xs, theta, **style)
-        mark(xi_ax, xs, xi, found.marks[f"{fast}"], COLOURS[index])
-    xi_ax.set(xlabel=T_MEM, ylabel=XI)
-    theta_ax.set(xlabel=T_MEM, ylabel=THETA)
-    xi_ax.legend(fontsize=8)
-    _save(figure, path)
+    _plot_memory_curves(points, found, title, path, "fleet.fast", composition, dashed=lambda fast: not fast)
 
 
 def plot_fast_proportion(points: list[dict], found: Findings, title: str, path: Path) -> None:
@@ -124,17 +108,7 @@ def plot_fast_proportion(points: list[dict], found: Findings, title: str, path: 
         colour = COLOURS[index % len(COLOURS)]
         band(k_ax, xs, xi, color=colour, label=composition(fast))
         mark(k_ax, xs, xi, found.marks[key], colour)
-        tx_ax.errorbar(
-            [e.mean for e in theta],
-            [e.mean for e in xi],
-            xerr=[e.spread for e in theta],
-            yerr=[e.spread for e in xi],
-            color=colour,
-            marker="o",
-            markersize=3,
-            linewidth=0.8,
-            elinewidth=0.6,
-        )
+        theta_xi(tx_ax, theta, xi, color=colour)
     k_ax.set(xlabel=K, ylabel=XI, title="Ξ(k) per composition, k* starred")
     k_ax.legend(fontsize=7)
     tx_ax.set(xlabel=THETA, ylabel=XI, title="Θ-Ξ (k grows along each curve)")
@@ -165,15 +139,28 @@ def plot_density(points: list[dict], found: Findings, title: str, path: Path) ->
 
 
 def plot_memory_speed(points: list[dict], found: Findings, title: str, path: Path) -> None:
+    _plot_memory_curves(points, found, title, path, "fleet.v_slow", lambda v: f"v_max = {v} units/step")
+
+
+def _plot_memory_curves(
+    points: list[dict],
+    found: Findings,
+    title: str,
+    path: Path,
+    group: str,
+    label: Callable[[object], str],
+    dashed: Callable[[object], bool] = lambda _: False,
+) -> None:
+    """Xi(t_mem) and Theta(t_mem), one curve per value of `group`, the optimum t_mem starred."""
     figure, (xi_ax, theta_ax) = _figure(2, title)
-    for index, speed in enumerate(sorted({p["fleet.v_slow"] for p in points})):
-        curve = where(points, {"fleet.v_slow": speed})
+    for index, value in enumerate(sorted({p[group] for p in points})):
+        curve = where(points, {group: value})
         xs, xi = series(curve, "agent.t_mem")
         _, theta = series(curve, "agent.t_mem", "theta")
-        style = {"color": COLOURS[index], "label": f"v_max = {speed} units/step"}
+        style = {"color": COLOURS[index], "linestyle": "--" if dashed(value) else "-", "label": label(value)}
         band(xi_ax, xs, xi, **style)
         band(theta_ax, xs, theta, **style)
-        mark(xi_ax, xs, xi, found.marks[f"{speed}"], COLOURS[index])
+        mark(xi_ax, xs, xi, found.marks[f"{value}"], COLOURS[index])
     xi_ax.set(xlabel=T_MEM, ylabel=XI)
     theta_ax.set(xlabel=T_MEM, ylabel=THETA)
     xi_ax.legend(fontsize=8)
