@@ -3,6 +3,7 @@
 import json
 import os
 import signal
+import sqlite3
 import threading
 import time
 from pathlib import Path
@@ -32,6 +33,21 @@ def read_bag(path: Path) -> dict[str, list[tuple[int, object]]]:
         for connection, stamp, raw in reader.messages():
             messages[connection.topic].append((stamp, STORE.deserialize_cdr(raw, connection.msgtype)))
     return messages
+
+
+def wait_for_committed_steps(run_dir: Path, steps: int, timeout: float = 120) -> None:
+    """Poll the bag's storage until `steps` /clock messages are committed (the fleet is well under way)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            with sqlite3.connect(f"file:{run_dir / 'bag' / 'bag.db3'}?mode=ro", uri=True) as db:
+                query = "SELECT count(*) FROM messages JOIN topics ON topics.id = messages.topic_id WHERE name = ?"
+                if db.execute(query, (topics.CLOCK,)).fetchone()[0] >= steps:
+                    return
+        except sqlite3.Error:
+            pass  # not created yet, or locked by the writer for a moment
+        time.sleep(0.2)
+    raise AssertionError(f"fewer than {steps} steps were committed to the bag within {timeout} s")
 
 
 def steps_of(records: list[tuple[int, object]]) -> list[int]:
@@ -124,7 +140,7 @@ def test_an_interrupted_recording_leaves_a_closed_bag_up_to_the_last_step(tmp_pa
     run_dir = tmp_path / "run"
     fleet = start_fleet(run_dir, *SMALL, "--steps", "1000000")
     info = wait_for_json(run_dir / "fleet.json")
-    time.sleep(1.5)
+    wait_for_committed_steps(run_dir, 20)
     if fault == "sigint_to_bob_fleet":
         fleet.send_signal(signal.SIGINT)
     else:
@@ -145,7 +161,7 @@ def test_a_killed_recorder_loses_only_what_was_not_yet_committed(tmp_path: Path)
     run_dir = tmp_path / "run"
     fleet = start_fleet(run_dir, *SMALL, "--steps", "1000000")
     info = wait_for_json(run_dir / "fleet.json")
-    time.sleep(2.5)
+    wait_for_committed_steps(run_dir, 20)
     os.kill(info["processes"]["recorder"]["pid"], signal.SIGKILL)
     time.sleep(0.5)
     fleet.send_signal(signal.SIGINT)
