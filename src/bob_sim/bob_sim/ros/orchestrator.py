@@ -405,6 +405,9 @@ class FleetRun:
                   f"mean {result['mean_lateness_s']:.3f} s")  # fmt: skip
         if result["dead_nodes"]:
             print(f"  dead nodes: {', '.join(d['node'] + ' @' + str(d['step']) for d in result['dead_nodes'])}")
+            if any(d["node"].startswith("target_") for d in result["dead_nodes"]):
+                print("  warning: a target node died, so the target stood still from then on: Xi and Theta are "
+                      "not those of the scenario")  # fmt: skip
         print(f"  results: {result['run_dir']}/run.json")
         if "bag" in result:
             print(f"  bag: {result['bag']['path']} ({result['bag'].get('messages', 'no')} messages)")
