@@ -2,6 +2,7 @@
 
 import json
 import os
+import shutil
 import signal
 import sqlite3
 import threading
@@ -36,16 +37,21 @@ def read_bag(path: Path) -> dict[str, list[tuple[int, object]]]:
 
 
 def wait_for_committed_steps(run_dir: Path, steps: int, timeout: float = 120) -> None:
-    """Poll the bag's storage until `steps` /clock messages are committed (the fleet is well under way)."""
+    """Poll the bag until `steps` /clock messages are committed (the fleet is well under way).
+
+    Each poll queries a copy of the storage file: a reader on the live file would hold a lock that
+    stalls the recorder's commit (and so its subscriptions)."""
+    query = "SELECT count(*) FROM messages JOIN topics ON topics.id = messages.topic_id WHERE name = ?"
+    copy = run_dir.parent / "poll.db3"
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         try:
-            with sqlite3.connect(f"file:{run_dir / 'bag' / 'bag.db3'}?mode=ro", uri=True) as db:
-                query = "SELECT count(*) FROM messages JOIN topics ON topics.id = messages.topic_id WHERE name = ?"
+            shutil.copyfile(run_dir / "bag" / "bag.db3", copy)
+            with sqlite3.connect(copy) as db:
                 if db.execute(query, (topics.CLOCK,)).fetchone()[0] >= steps:
                     return
-        except sqlite3.Error:
-            pass  # not created yet, or locked by the writer for a moment
+        except (OSError, sqlite3.Error):
+            pass  # not created yet, or copied in the middle of a write
         time.sleep(0.2)
     raise AssertionError(f"fewer than {steps} steps were committed to the bag within {timeout} s")
 
