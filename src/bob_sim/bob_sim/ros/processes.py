@@ -10,6 +10,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+# Seconds between two spawns. Fast DDS gives each new participant the first free participant id by
+# probing; processes starting at the same instant raced for one, and about one fleet in five here
+# had a node whose endpoints matched but which received nothing. 0.25 s apart: none in 25 runs.
+SPAWN_GAP_S = 0.25
+
 
 @dataclass
 class Child:
@@ -53,6 +58,7 @@ def spawn(name: str, command: list[str], env: dict[str, str], log_dir: Path, eve
         text=True,
     )
     log_file.close()
+    time.sleep(SPAWN_GAP_S)
     child = Child(name, process, log, command, env)
     if events is not None:
         threading.Thread(target=_forward, args=(child, events), daemon=True).start()
