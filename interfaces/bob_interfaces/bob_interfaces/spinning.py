@@ -78,3 +78,17 @@ def run(
     finally:
         on_exit()
     return 0
+
+
+def run_finishing(
+    program: str, make: Callable[[], Node], args: list[str] | None, finish: Callable[[Node], None]
+) -> int:
+    """`run` for a program of one node that ends itself: spin until its `finished` flag is set, and
+    on any exit (signal, error) call `finish(node)` so it writes what it has."""
+    built: list[Node] = []
+
+    def make_one() -> list[Node]:
+        built.append(make())
+        return built
+
+    return run(program, make_one, args, done=lambda: built[0].finished, on_exit=lambda: built and finish(built[0]))

@@ -142,15 +142,7 @@ class MetricsNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    nodes: list[MetricsNode] = []
-
-    def make() -> list[MetricsNode]:
-        nodes.append(MetricsNode())
-        return nodes
-
-    return spinning.run(
-        "bob-metrics", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish()
-    )
+    return spinning.run_finishing("bob-metrics", MetricsNode, args, lambda node: node.finish())
 
 
 if __name__ == "__main__":

@@ -238,15 +238,7 @@ class RecorderNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    nodes: list[RecorderNode] = []
-
-    def make() -> list[RecorderNode]:
-        nodes.append(RecorderNode())
-        return nodes
-
-    return spinning.run(
-        "bob-recorder", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish()
-    )
+    return spinning.run_finishing("bob-recorder", RecorderNode, args, lambda node: node.finish())
 
 
 if __name__ == "__main__":

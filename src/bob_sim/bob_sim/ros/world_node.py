@@ -427,15 +427,7 @@ class WorldNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    nodes: list[WorldNode] = []
-
-    def make() -> list[WorldNode]:
-        nodes.append(WorldNode())
-        return nodes
-
-    return spinning.run(
-        "bob-world", make, args, done=lambda: nodes[0].finished, on_exit=lambda: nodes and nodes[0].finish(ok=False)
-    )
+    return spinning.run_finishing("bob-world", WorldNode, args, lambda node: node.finish(ok=False))
 
 
 if __name__ == "__main__":
