@@ -1,9 +1,10 @@
 """What the full-fidelity `bob-sim reproduce --figure all` costs on this machine.
 
 Times a sample of full-fidelity points (400,000 steps each, one numba thread, as a Dask task runs
-them), extrapolates every experiment's full settings from the measured cost per step (the sample of
-the nearest fleet size, scaled by N^2), and times the same small sweep through the Dask LocalCluster
-with 1 and with 2 workers, alternately, twice each (the ratio is the scaling, measured in this run).
+them; CPU time, which other load does not inflate), extrapolates every figure's full runs (grid and
+fresh) from the measured cost per step (the sample of the nearest fleet size, scaled by N^2), and
+times the same small sweep through the Dask LocalCluster with 1 and with 2 workers, alternately,
+twice each (the ratio is the scaling, measured in this run).
 Writes the figures as JSON for REPORT.md's "Full-fidelity cost" section.
 
     .venv/bin/python scripts/bench_reproduce.py [--steps 400000] [--scaling-steps 100000] [--out docs/full-cost.json]
@@ -17,7 +18,7 @@ import time
 from datetime import UTC, datetime
 from pathlib import Path
 
-from bob_sim.experiments.figures import EXPERIMENTS
+from bob_sim.experiments.figures import FIGURES
 from bob_sim.experiments.sweep import Task, plan, run_sweep, run_task
 from bob_sim.version import code_version
 
@@ -30,8 +31,8 @@ SAMPLE = [  # (experiment, one of its full-grid points)
 
 
 def sample_task(name: str, point: dict, steps: int) -> Task:
-    experiment = next(e for e in EXPERIMENTS if e.name == name)
-    return plan(experiment.scenario, {**experiment.overrides, "run.steps": steps}, [point], 1)[0]
+    figure = next(f for f in FIGURES if f.name == name)
+    return plan(figure.scenario, {**figure.fixed, "run.steps": steps}, [point], 1)[0]
 
 
 def agents_of(task: Task) -> int:
@@ -60,24 +61,26 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=Path("docs/full-cost.json"), help="JSON for REPORT.md")
     args = parser.parse_args()
     run_task(sample_task(*SAMPLE[0], 100))  # load the compiled kernels outside the timings
-    lines = ["| sample point (full fidelity) | N | steps | seconds | µs per step |", "|---|---|---|---|---|"]
+    lines = ["| sample point (full fidelity) | N | steps | CPU seconds | µs per step |", "|---|---|---|---|---|"]
     per_step: dict[int, list[float]] = {}
     for name, point in SAMPLE:
         task = sample_task(name, point, args.steps)
         row = run_task(task)
-        per_step.setdefault(agents_of(task), []).append(row["elapsed_s"] / args.steps)
-        lines.append(f"| {name} {point} | {agents_of(task)} | {args.steps:,} | {row['elapsed_s']:.1f} | "
-                     f"{1e6 * row['elapsed_s'] / args.steps:.1f} |")  # fmt: skip
+        per_step.setdefault(agents_of(task), []).append(row["cpu_s"] / args.steps)
+        lines.append(f"| {name} {point} | {agents_of(task)} | {args.steps:,} | {row['cpu_s']:.1f} | "
+                     f"{1e6 * row['cpu_s'] / args.steps:.1f} |")  # fmt: skip
         print(lines[-1], flush=True)
     cost = {n: sum(v) / len(v) for n, v in per_step.items()}
     total = 0.0
-    lines += ["", "| experiment | full runs | core-hours at the sampled cost |", "|---|---|---|"]
-    for experiment in EXPERIMENTS:
-        full = experiment.full
-        tasks = plan(experiment.scenario, {**experiment.overrides, "run.steps": full.steps}, list(full.points), 1)
-        core_s = sum(step_cost(cost, agents_of(t)) * full.steps * full.replicas for t in tasks)
+    lines += ["", "| figure | full runs (grid + fresh, at most) | core-hours at the sampled cost |", "|---|---|---|"]
+    for figure in FIGURES:
+        full = figure.full
+        grid = [figure.overrides(p) for p in full.grid]
+        tasks = plan(figure.scenario, {**figure.fixed, "run.steps": full.steps}, grid, 1)
+        runs = sum(figure.runs(False))  # fresh runs valued at the grid's mean cost per run
+        core_s = sum(step_cost(cost, agents_of(t)) * full.steps for t in tasks) * runs / len(tasks)
         total += core_s
-        lines.append(f"| {experiment.name} | {len(tasks) * full.replicas} | {core_s / 3600:.1f} |")
+        lines.append(f"| {figure.name} | {runs:,} | {core_s / 3600:.1f} |")
     lines.append(f"| **all** | | **{total / 3600:.1f}** (wall: {total / 7200:.1f} h on 2 workers) |")
     tasks, steps = 8, args.scaling_steps
     heading = f"Dask scaling: the same sweep of {tasks} independent {steps:,}-step runs, cluster start-up included"

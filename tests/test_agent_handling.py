@@ -8,11 +8,13 @@ import pytest
 from geometry_msgs.msg import PoseArray, PoseStamped
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from nav_msgs.msg import Odometry
 from std_msgs.msg import Float64MultiArray
 
 from bob_agent.handling import AgentCore, Command, ModeChange, Rules
 from bob_agent.params import AgentParams
 from bob_interfaces import messages, topics
+from bob_interfaces.beacon import Sighting, scaled_row
 from bob_interfaces.messages import BeaconRow
 from bob_interfaces.validation import ParameterError
 
@@ -116,6 +118,53 @@ def test_a_pose_that_overflows_through_the_unit_scale_is_non_finite() -> None:
     agent = AgentCore(AgentParams(), Rules(buoy_id=0, metres_per_unit=1e-9), seed=0)
     assert agent.on_pose(pose(1e300, 0.0, 1)) == []
     assert agent.rejected == {"pose_non_finite": 1}
+
+
+def scaled_run(metres: float) -> list:
+    """Five steps of one agent whose every topic is in metres (metres per model unit `metres`): pose,
+    detections and inbox rows are the same model positions times `metres`."""
+    agent = core(metres_per_unit=metres)
+    outputs = []
+    for t in range(1, 6):
+        rows = [row(1, t, 0.5 - 0.1 * t, 0.3), row(2, t - 1, -0.4, 0.2 * t, Sighting(1.5, -1.0, t - 1))]
+        rows = [scaled_row(r, lambda v: v * metres) for r in rows]
+        seen = [(1.2 * metres, -0.8 * metres)] if t % 2 else []
+        outputs += step(agent, t, 0.1 * t * metres, -0.2 * metres, rows=rows, seen=seen)
+    assert agent.rejected == {}
+    return outputs
+
+
+@pytest.mark.parametrize("metres", [2.0, 0.25])  # powers of two: every conversion is exact
+def test_beacon_inbox_pose_and_cmd_vel_are_metres_through_one_scale(metres: float) -> None:
+    """The strategy sees model units whatever the scale: a buoy on metres topics emits exactly the
+    model-unit buoy's beacons (positions and sightings times metres_per_unit) and commands."""
+    model, deployed = scaled_run(1.0), scaled_run(metres)
+    assert len(model) == len(deployed) and any(isinstance(o, BeaconRow) and o.sighting for o in model)
+    for unit, metric in zip(model, deployed, strict=True):
+        if isinstance(unit, BeaconRow):
+            assert metric == scaled_row(unit, lambda v: v * metres)
+        elif isinstance(unit, Command):
+            assert (metric.step, metric.vx, metric.vy) == (unit.step, unit.vx * metres, unit.vy * metres)
+        else:
+            assert metric == unit
+
+
+def odometry(x: float, y: float, step: int, frame: str = topics.FRAME) -> Odometry:
+    msg = Odometry(child_frame_id="base_link")
+    msg.header.stamp, msg.header.frame_id = CLOCK.stamp(step), frame
+    msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
+    return msg
+
+
+def test_an_odometry_pose_is_used_as_a_pose_stamped_one() -> None:
+    from_pose, from_odometry = core(), core()
+    rows = [row(1, 1, 0.5, 0.0)]
+    expected = from_pose.on_pose(pose(0.3, -0.2, 1)) + from_pose.on_detections(detections([], 1))
+    got = from_odometry.on_pose(odometry(0.3, -0.2, 1)) + from_odometry.on_detections(detections([], 1))
+    assert got == expected and got[0] == BeaconRow(0, 1, 0.3, -0.2, None, False)
+    assert from_odometry.on_inbox(inbox(*rows)) == from_pose.on_inbox(inbox(*rows))
+    assert from_odometry.on_pose(odometry(0.3, -0.2, 2, frame="odom")) == []
+    assert from_odometry.rejected == {"pose_wrong_frame": 1}
 
 
 def test_the_newest_row_per_sender_is_kept_and_expires_by_its_stamp() -> None:
@@ -322,6 +371,6 @@ def test_arbitrary_messages_never_raise_nor_yield_a_bad_command(params, rules, e
             elif isinstance(out, BeaconRow):
                 values = [out.x, out.y, *(out.sighting or ())]
                 assert all(math.isfinite(v) for v in values)
-                assert agent.inside(out.x, out.y)
+                assert agent.inside(out.x / rules.metres_per_unit, out.y / rules.metres_per_unit)  # rows in metres
     assert all(isinstance(count, int) and count > 0 for count in agent.rejected.values())
     assert all(r.sender != 0 and (not rules.fleet_size or r.sender < rules.fleet_size) for r in agent.heard.values())

@@ -2,6 +2,7 @@
 package.xml, for rosdep and colcon) and nothing from bob_sim."""
 
 import ast
+import subprocess
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -15,6 +16,7 @@ PACKAGES = {"bob_agent": ROOT / "src" / "bob_agent", "bob_interfaces": ROOT / "i
 # Declared though never imported by name: rclpy reads /clock (rosgraph_msgs) when use_sim_time is set,
 # and rclpy.lifecycle serves lifecycle_msgs services.
 RUNTIME_ONLY = {"bob_agent": {"rosgraph_msgs", "lifecycle_msgs"}, "bob_interfaces": set()}
+ROSDEP_KEYS = {"numpy": "python3-numpy"}  # a Python package's rosdep key where it is not its import name
 
 
 def imported_packages(folder: Path, own: str) -> set[str]:
@@ -26,7 +28,7 @@ def imported_packages(folder: Path, own: str) -> set[str]:
                 names.update(alias.name.split(".")[0] for alias in node.names)
             elif isinstance(node, ast.ImportFrom) and node.level == 0:
                 names.add(node.module.split(".")[0])
-    return {n for n in names if n not in sys.stdlib_module_names and n != own}
+    return {ROSDEP_KEYS.get(n, n) for n in names if n not in sys.stdlib_module_names and n != own}
 
 
 @pytest.mark.parametrize("name", sorted(PACKAGES))
@@ -48,7 +50,10 @@ def test_the_agent_setup_installs_both_console_scripts_and_requires_nothing_from
     assert scripts == ["bob-agent = bob_agent.node:main", "bob-agent-lifecycle = bob_agent.lifecycle:main"]
 
 
-def test_deploy_md_documents_every_agent_parameter() -> None:
-    rows = [line for line in (ROOT / "docs" / "DEPLOY.md").read_text().splitlines() if line.startswith("| `")]
-    documented = {name.strip(" `") for row in rows for name in row.split("|")[1].split(",")}
-    assert set(PARAMETERS) <= documented, set(PARAMETERS) - documented
+def test_deploy_md_has_the_agent_parameter_table_derived_from_the_parameters() -> None:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / "parameter_tables.py"), "--check"], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    table = (ROOT / "docs" / "DEPLOY.md").read_text()
+    assert all(f"| `{name}` |" in table for name in PARAMETERS)

@@ -8,13 +8,12 @@ from dataclasses import replace
 
 import pytest
 
+from bob_agent.buoy import Buoy
 from bob_agent.params import AgentParams
 from bob_agent.strategy import (
     AgentState,
-    Beacon,
     Sighting,
     adapt_radius,
-    beacon_of,
     decide,
     initial_state,
     limit_speed,
@@ -22,6 +21,7 @@ from bob_agent.strategy import (
     perceive,
     share,
 )
+from bob_interfaces.beacon import BeaconRow
 
 PI3 = math.pi**3
 
@@ -172,8 +172,8 @@ def test_attraction_expiry_with_a_younger_own_sighting_keeps_the_sighting() -> N
 # --- Phase C.1: neighbourhood -----------------------------------------------------------------------
 
 
-def beacon(sender: int, x: float, y: float, sighting: Sighting | None = None) -> Beacon:
-    return Beacon(sender, x, y, sighting)
+def beacon(sender: int, x: float, y: float, sighting: Sighting | None = None) -> BeaconRow:
+    return BeaconRow(sender, 0, x, y, sighting, False)
 
 
 def test_neighbours_are_the_k_nearest_in_distance_order() -> None:
@@ -220,20 +220,22 @@ def test_relayed_point_is_never_passed_on() -> None:
     # A sees the target; B (A's neighbour) is attracted to it; C (B's only neighbour) gets nothing.
     params = AgentParams(k=1)
     a = perceive(agent(0.0, 0.0), [(0.5, 0.0)], 4, params)
-    b = share(agent(2.0, 0.0), [beacon_of(0, a)])
+    b = share(agent(2.0, 0.0), [beacon(0, a.x, a.y, a.sighting)])
     assert b.attraction == Sighting(0.5, 0.0, 4)
     assert b.tracking is True
     assert b.sighting is None
-    assert beacon_of(1, b).sighting is None
-    c = share(agent(5.0, 0.0), [beacon_of(1, b)])
+    assert beacon(1, b.x, b.y, b.sighting).sighting is None
+    c = share(agent(5.0, 0.0), [beacon(1, b.x, b.y, b.sighting)])
     assert c.attraction is None
     assert c.tracking is False
 
 
-def test_beacon_carries_position_and_own_sighting() -> None:
-    seen = Sighting(1.0, -1.0, 3)
-    state = agent(2.0, 3.0, sighting=seen, attraction=Sighting(5.0, 5.0, 7), tracking=True)
-    assert beacon_of(6, state) == Beacon(6, 2.0, 3.0, seen)
+def test_beacon_carries_position_own_sighting_and_the_recorded_mode() -> None:
+    buoy = Buoy(6, AgentParams(), key=1, max_age=0)
+    first = buoy.perceive(3, 2.0, 3.0, [(2.5, 3.0)])
+    assert first == BeaconRow(6, 3, 2.0, 3.0, Sighting(2.5, 3.0, 3), False)  # searching when step 3 began
+    second = buoy.perceive(4, 2.1, 3.0, [])
+    assert second == BeaconRow(6, 4, 2.1, 3.0, Sighting(2.5, 3.0, 3), True)  # own sighting only, tracking
 
 
 def test_own_sighting_is_dropped_for_a_newer_neighbour_sighting() -> None:

@@ -1,5 +1,6 @@
 """The rosbag2 writer of `bob-fleet --record` without a fleet: round trip, QoS, metadata, commits, refusals."""
 
+import contextlib
 import json
 import signal
 import subprocess
@@ -7,6 +8,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from mcap.exceptions import EndOfFile
+from mcap.records import Message as McapMessage
+from mcap.stream_reader import StreamReader
 from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.rosbag2 import Reader, WriterError
 from rosbags.typesys import Stores, get_typestore
@@ -63,14 +67,29 @@ def test_the_metadata_carries_seed_config_version_and_topics(tmp_path: Path) -> 
     assert custom["bob.version"] == code_version()
 
 
-def test_a_writer_killed_outright_keeps_what_it_committed(tmp_path: Path) -> None:
+def committed_stamps(bag: Path, storage: str) -> list[int]:
+    """The stamps in a bag's storage file that lacks its closing (metadata.yaml; for MCAP its summary)."""
+    if storage == "sqlite3":
+        with Reader(bag / "bag.db3") as reader:  # the storage file opens on its own
+            return [stamp for _, stamp, _ in reader.messages()]
+    stamps = []
+    with open(bag / "bag.mcap", "rb") as stream, contextlib.suppress(EndOfFile):  # a streaming MCAP reader
+        for record in StreamReader(stream).records:  # up to the end of what was flushed
+            if isinstance(record, McapMessage):
+                stamps.append(record.log_time)
+    return stamps
+
+
+@pytest.mark.parametrize("storage", ["sqlite3", "mcap"])
+def test_a_writer_killed_outright_keeps_what_it_committed(tmp_path: Path, storage: str) -> None:
     script = f"""
 import os, signal, sys
 sys.path.insert(0, {str(Path(__file__).parent)!r})
 from test_bag import BEACON, RUN, beacon_bytes
 from bob_interfaces import topics
 from bob_sim.ros.bag import BagWriter
-bag = BagWriter(__import__("pathlib").Path({str(tmp_path / "bag")!r}), {{BEACON: topics.contract(2, 1)[BEACON]}}, RUN)
+topic = {{BEACON: topics.contract(2, 1)[BEACON]}}
+bag = BagWriter(__import__("pathlib").Path({str(tmp_path / "bag")!r}), topic, RUN, {storage!r})
 for step in range(1, 16):
     bag.write(bag.connections[BEACON], step * 10**9, beacon_bytes(step, 0.0))
     if step == 10:
@@ -81,9 +100,7 @@ os.kill(os.getpid(), signal.SIGKILL)
     assert done.returncode == -signal.SIGKILL, done.stderr
     assert not (tmp_path / "bag" / "metadata.yaml").exists()
     assert not json.loads((tmp_path / "bag" / "bob.json").read_text())["closed"]
-    with Reader(tmp_path / "bag" / "bag.db3") as reader:  # the storage file opens on its own
-        stamps = [stamp for _, stamp, _ in reader.messages()]
-    assert stamps == [step * 10**9 for step in range(1, 11)]
+    assert committed_stamps(tmp_path / "bag", storage) == [step * 10**9 for step in range(1, 11)]
 
 
 def test_a_bag_is_never_overwritten(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

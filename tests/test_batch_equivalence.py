@@ -1,5 +1,8 @@
 """The compiled batch engine equals the plain per-agent reference engine, step by step, bit for bit."""
 
+import functools
+import math
+
 import pytest
 
 from bob_sim.engine.batch import BatchSimulation
@@ -20,6 +23,38 @@ CASES = {
         {"agents": 25, "k": 6, "counter": "strict", "free_motion": "waypoint", "targets.count": 2, "arena": 10.0},
     ),
     "non-evasive preset": ("non-evasive", {"agents": 25, "arena": 12.0}),
+    "k_repulsion above k, split k": (
+        "evasive",
+        {"agents": 20, "fast": 5, "k": 4, "k_fast": 8, "arena": 8.0, "agent.k_repulsion": 10},
+    ),
+    "k_repulsion below k, sequential": (
+        "evasive",
+        {
+            "agents": 20,
+            "fast": 5,
+            "k": 6,
+            "k_fast": 3,
+            "arena": 8.0,
+            "agent.k_repulsion": 2,
+            "update_order": "sequential",
+        },
+    ),
+    "symmetric network, split k, J=2": (
+        "evasive",
+        {"agents": 20, "fast": 5, "k": 3, "k_fast": 8, "arena": 8.0, "agent.network": "symmetric", "targets.count": 2},
+    ),
+    "symmetric network with k_repulsion": (
+        "evasive",
+        {
+            "agents": 20,
+            "fast": 5,
+            "k": 4,
+            "k_fast": 8,
+            "arena": 8.0,
+            "agent.network": "symmetric",
+            "agent.k_repulsion": 7,
+        },
+    ),
     "flee targets, J=3, non-integer exponent": (
         "evasive",
         {"agents": 15, "k": 4, "policy": "flee", "targets.count": 3, "arena": 6.0, "agent.exponent": 5.5},
@@ -31,11 +66,16 @@ CASES = {
 @pytest.mark.parametrize("seed", [1, 2024])
 def test_batch_equals_reference_step_by_step(name: str, seed: int) -> None:
     preset, overrides = CASES[name]
-    scenario = load_scenario(preset, {**overrides, "seed": seed, "steps": 200})
+    assert_equal_step_by_step(load_scenario(preset, {**overrides, "seed": seed, "steps": 200}), 200)
+
+
+def assert_equal_step_by_step(scenario, steps: int) -> int:
+    """Step the reference and the batch engine side by side, comparing every agent and target each step;
+    the agent-steps tracking (as recorded)."""
     reference = ReferenceWorld(scenario)
     batch = BatchSimulation(scenario, replicas=1)
     covered = tracking = 0
-    for t in range(1, 201):
+    for t in range(1, steps + 1):
         record = reference.step()
         covered += sum(record.covered)
         tracking += sum(record.tracking)
@@ -44,6 +84,7 @@ def test_batch_equals_reference_step_by_step(name: str, seed: int) -> None:
         assert batch.agent_states(0) == reference.agents, f"agents differ at step {t}"
     assert int(batch.win_covered.sum()) == covered
     assert int(batch.win_tracking.sum()) == tracking
+    return tracking
 
 
 def test_every_replica_equals_its_reference_world() -> None:
@@ -58,11 +99,85 @@ def test_every_replica_equals_its_reference_world() -> None:
         assert batch.target_states(replica) == reference.targets
 
 
+@functools.cache
+def events_of(name: str, seed: int) -> set[str]:
+    """Which of the model's harder events happen in a compared run (the reference engine, as compared)."""
+    preset, overrides = CASES[name]
+    scenario = load_scenario(preset, {**overrides, "seed": seed, "steps": 200})
+    reference = ReferenceWorld(scenario)
+    half, found = scenario.world.arena / 2.0, set()
+    tracking = [False] * scenario.agents
+    for _ in range(200):
+        reference.step()
+        targets, agents = reference.targets, reference.agents
+        if any(o.escape_left > 0 for o in targets):
+            found.add("target escape")
+        if any(abs(o.x) == half or abs(o.y) == half for o in targets):
+            found.add("wall reflection")
+        if any(a.attraction is not None and a.sighting is None for a in agents):
+            found.add("attraction adopted from a neighbour")  # adopting drops the own sighting
+        if any(was and not a.tracking for was, a in zip(tracking, agents, strict=True)):
+            found.add("memory expiry")
+        tracking = [a.tracking for a in agents]
+        speeds = [math.hypot(a.vx, a.vy) for a in agents]
+        v_max = [scenario.agent_params(i).v_max for i in range(scenario.agents)]
+        if scenario.agent.speed_rule == "normalise" and all(
+            s == pytest.approx(v) for s, v in zip(speeds, v_max, strict=True)
+        ):
+            found.add("renormalised speeds")  # every agent at exactly v_max, searching ones included
+    return found
+
+
 def test_equivalence_is_not_vacuous() -> None:
-    """The compared runs do track targets, share information and move (so the checks above bite)."""
-    scenario = load_scenario("evasive", {"agents": 20, "k": 5, "arena": 8.0, "steps": 200, "seed": 1})
-    batch = BatchSimulation(scenario, replicas=1)
-    start = batch.agent_states(0)
-    batch.advance(200)
-    assert batch.win_covered.sum() > 0 and batch.win_tracking.sum() > 0
-    assert all(a.x != b.x for a, b in zip(start, batch.agent_states(0), strict=True))
+    """The compared runs contain target escapes, wall reflections, attractions adopted from a neighbour,
+    memory expiry and (under speed_rule normalise) renormalised speeds, so the comparisons above bite."""
+    every = set().union(*(events_of(name, 1) for name in CASES))
+    assert every == {
+        "target escape", "wall reflection", "attraction adopted from a neighbour", "memory expiry",
+        "renormalised speeds",
+    }  # fmt: skip
+    assert "renormalised speeds" in events_of("sequential, normalise", 1)
+    assert "renormalised speeds" not in events_of("J=3, small arena", 1)  # the cap rule lets agents go slower
+
+
+SEA = {
+    "radio range": ("evasive", {"agents": 20, "fast": 5, "k": 6, "arena": 8.0, "radio.range": 3.0}),
+    "loss, delay, held beacons, J=2": (
+        "evasive",
+        {"agents": 16, "k": 5, "arena": 7.0, "targets.count": 2, "radio.loss": 0.3, "radio.delay": 2,
+         "radio.max_age": 3},
+    ),
+    "delay longer than max_age": ("evasive", {"agents": 12, "k": 4, "arena": 6.0, "radio.delay": 3}),
+    "noisy pose, missed and noisy detections, J=3": (
+        "evasive",
+        {"agents": 20, "k": 6, "arena": 8.0, "targets.count": 3, "sensing.pose_sigma": 0.4, "sensing.p_detect": 0.6,
+         "sensing.detect_sigma": 0.2, "speed_rule": "normalise"},
+    ),
+    "adaptive k, J=3, targets counted in sight": (
+        "evasive", {"agents": 24, "k": 6, "arena": 6.0, "targets.count": 3, "agent.adapt": "engagement"}
+    ),
+    "adaptive k, mixed fleet": (
+        "evasive", {"agents": 20, "fast": 8, "k": 6, "arena": 8.0, "agent.adapt": "engagement"}
+    ),
+    "k_repulsion with loss, delay and held beacons": (
+        "evasive", {"agents": 16, "k": 5, "arena": 7.0, "radio.loss": 0.3, "radio.delay": 2, "radio.max_age": 3,
+                    "agent.k_repulsion": 9}
+    ),
+    "k_repulsion with a radio range (fewer heard than k_repulsion), adaptive k": (
+        "evasive", {"agents": 20, "fast": 5, "k": 4, "arena": 8.0, "radio.range": 3.0, "agent.k_repulsion": 12,
+                    "agent.adapt": "engagement"}
+    ),
+    "everything at once": (
+        "non-evasive",
+        {"agents": 18, "arena": 7.0, "radio.range": 4.0, "radio.loss": 0.2, "radio.delay": 1, "radio.max_age": 2,
+         "sensing.pose_sigma": 0.2, "sensing.p_detect": 0.8, "sensing.detect_sigma": 0.1, "agent.adapt": "engagement"},
+    ),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", list(SEA))
+def test_batch_equals_reference_at_sea_step_by_step(name: str) -> None:
+    """MODEL.md section 9 options in the compiled twin (bob_sim.engine.sea), bit for bit."""
+    preset, overrides = SEA[name]
+    tracking = assert_equal_step_by_step(load_scenario(preset, {**overrides, "seed": 3, "steps": 200}), 200)
+    assert tracking > 0  # the run tracked: the comparison bites

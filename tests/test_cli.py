@@ -72,6 +72,12 @@ def test_out_writes_the_record_and_series(tmp_path: Path, capsys) -> None:
         (["--set", "policy=hide"], "targets.policy='hide'"),
         (["--steps", "0"], "run.steps=0"),
         (["--set", "k"], "--set='k'"),
+        (["--set", "agent.k_repulsion=10"], "agent.k_repulsion=10"),  # at most N - 1 = 9
+        (["--set", "agent.k_repulsion=-1"], "agent.k_repulsion=-1"),
+        (["--set", "agent.k_repulsion=2.5"], "agent.k_repulsion=2.5"),
+        (["--set", "agent.network=ring"], "agent.network='ring'"),
+        (["--set", "agent.network=symmetric", "--radio-range", "3"], "agent.network='symmetric'"),
+        (["--set", "agent.peer_k=3"], "agent.peer_k=3"),
     ],
 )
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path: Path, args, names) -> None:

@@ -353,7 +353,7 @@ class Recorder:
             "engine": engine, "config": scenario.to_dict(), "version": "under test", "series": {},
         }  # fmt: skip
 
-    def fleet(self, scenario: Scenario, args, domain_id: int) -> "Recorder":
+    def fleet(self, scenario: Scenario, args, domain_id: int, participants: list[int] | None = None) -> "Recorder":
         self.scenarios.append(scenario)
         return self
 

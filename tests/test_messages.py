@@ -69,4 +69,4 @@ def test_modes_message_carries_its_step() -> None:
 def test_the_contract_names_every_per_buoy_topic() -> None:
     contract = topics.contract(2, 1)
     assert "/bob_1/beacon" in contract and "/target_0/cmd_vel" in contract and "/clock" in contract
-    assert len(contract) == 6 + 7 * 2 + 4 * 1
+    assert len(contract) == 7 + 7 * 2 + 5 * 1  # fleet-wide (with /diagnostics), per buoy, per target

@@ -8,7 +8,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from bob_agent.params import AgentParams
-from bob_agent.strategy import AgentState, Beacon, Sighting, decide, nearest_neighbours
+from bob_agent.strategy import AgentState, Sighting, decide, nearest_neighbours
+from bob_interfaces.beacon import BeaconRow
 from bob_sim.engine.batch import BatchSimulation
 from bob_sim.scenario import load_scenario
 
@@ -71,7 +72,10 @@ maybe_sighting = st.none() | st.builds(Sighting, coordinate, coordinate, st.inte
         AgentState, coordinate, coordinate, st.floats(-1, 1), st.floats(-1, 1), st.booleans(),
         st.floats(0.5, 15.0), maybe_sighting, maybe_sighting,
     ),
-    beacons=st.lists(st.builds(Beacon, st.integers(0, 99), coordinate, coordinate, maybe_sighting), max_size=12),
+    beacons=st.lists(
+        st.builds(BeaconRow, st.integers(0, 99), st.just(0), coordinate, coordinate, maybe_sighting, st.booleans()),
+        max_size=12,
+    ),
     k=st.integers(1, 12),
     v_max=st.floats(0.01, 1.0),
     speed_rule=st.sampled_from(["cap", "normalise"]),

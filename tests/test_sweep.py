@@ -3,7 +3,6 @@
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -17,7 +16,6 @@ from bob_sim.commands.run import simulate
 from bob_sim.experiments.grid import parse_axis, points
 from bob_sim.scenario import load_scenario
 
-BIN = Path(sys.executable).parent
 SMALL = ["--agents", "10", "--k", "3", "--arena", "8", "--steps", "1500", "--replicas", "2"]
 
 
@@ -57,47 +55,6 @@ def test_rows_equal_single_runs_and_carry_seed_and_config(tmp_path: Path) -> Non
         mine = sorted((r for r in rows if r["fleet.k"] == k and r["agent.t_mem"] == t_mem), key=lambda r: r["replica"])
         assert [r["xi"] for r in mine] == single["xi_per_replica"]
         assert [r["theta"] for r in mine] == single["theta_per_replica"]
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@pytest.fixture
-def dask_cluster():
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    common = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "start_new_session": True}
-    scheduler = subprocess.Popen(
-        [
-            str(BIN / "dask"),
-            "scheduler",
-            "--host",
-            "127.0.0.1",
-            "--port",
-            str(port),
-            "--dashboard-address",
-            "127.0.0.1:0",
-        ],
-        **common,
-    )
-    workers = [
-        subprocess.Popen(
-            [str(BIN / "dask"), "worker", address, "--nthreads", "1", "--no-dashboard", "--host", "127.0.0.1"], **common
-        )
-        for _ in range(2)
-    ]
-    from dask.distributed import Client
-
-    with Client(address, timeout=60) as client:
-        client.wait_for_workers(2, timeout=60)
-    yield address
-    for process in [*workers, scheduler]:
-        os.killpg(process.pid, signal.SIGTERM)
-    for process in [*workers, scheduler]:
-        process.wait(timeout=30)
 
 
 def test_a_sweep_through_a_real_scheduler_with_two_workers(tmp_path: Path, dask_cluster: str) -> None:
@@ -140,3 +97,25 @@ def test_refuses_to_mix_sweeps(tmp_path: Path, capsys) -> None:
     assert main(["sweep", *SMALL, "--grid", "k=1,3", "--out", str(out), "--resume"]) == 2
     assert "grid differs" in capsys.readouterr().err
     assert main(["sweep", *SMALL, "--grid", "k=1,20", "--out", str(tmp_path / "t")]) == 2
+
+
+def test_fresh_replicas_draw_other_keys_and_compact_rows_leave_the_config_to_the_manifest(tmp_path: Path) -> None:
+    from bob_sim.engine.batch import BatchSimulation
+    from bob_sim.experiments.sweep import run_sweep
+
+    overrides = {"fleet.agents": 10, "fleet.k": 3, "world.arena": 8.0, "run.steps": 1500, "run.seed": 3}
+    out = tmp_path / "fresh"
+    rows = run_sweep("evasive", overrides, [{"agent.t_mem": 5}], 2, out, workers=1, first_replica=1000, compact=True)
+    assert [r["replica"] for r in rows] == [1000, 1001] and all("config" not in r and r["cpu_s"] > 0 for r in rows)
+    assert not (out / "results.csv").exists()
+    manifest = json.loads((out / "sweep.json").read_text())
+    assert manifest["first_replica"] == 1000 and manifest["config"]["agent"]["t_mem"] == 5
+    scenario = load_scenario("evasive", {"agents": 10, "k": 3, "arena": 8.0, "t_mem": 5, "steps": 1500, "seed": 3})
+    sim = BatchSimulation(scenario, replicas=2, first_replica=1000)
+    sim.advance(1500)
+    assert [r["xi"] for r in rows] == sim.xi_per_replica()
+    grid_replicas = BatchSimulation(scenario, replicas=2)
+    grid_replicas.advance(1500)
+    assert grid_replicas.xi_per_replica() != sim.xi_per_replica()
+    with pytest.raises(ParameterError, match="first_replica differs"):
+        run_sweep("evasive", overrides, [{"agent.t_mem": 5}], 2, out, workers=1, resume=True, compact=True)

@@ -8,13 +8,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from bob_agent.strategy import AgentState, Sighting
+from bob_agent.strategy import Sighting
+from bob_interfaces.geometry import within
 from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
 from bob_metrics.metrics import TrackingMetrics, theta, xi
 from bob_sim.engine.reference import ReferenceWorld
 from bob_sim.scenario import load_scenario
-from bob_sim.world.kinematics import agent_bound, move_agent
-from bob_sim.world.sensing import contacts, detections, within
+from bob_sim.world.kinematics import agent_bound, moved
+from bob_sim.world.sensing import contacts, detections
 
 
 def world(agents: int = 2, **overrides) -> ReferenceWorld:
@@ -23,11 +24,11 @@ def world(agents: int = 2, **overrides) -> ReferenceWorld:
 
 
 def place(w: ReferenceWorld, i: int, x: float, y: float, **changes) -> None:
-    w.agents[i] = replace(w.agents[i], x=x, y=y, **changes)
+    w.set_agent(i, replace(w.agents[i], x=x, y=y, **changes))
 
 
 def place_target(w: ReferenceWorld, x: float, y: float, heading: float = 0.0) -> None:
-    w.targets[0] = replace(w.targets[0], x=x, y=y, heading=heading, encounters=0, escape_left=0, timer=0)
+    w.set_target(0, replace(w.targets[0], x=x, y=y, heading=heading, encounters=0, escape_left=0, timer=0))
 
 
 # --- Phase D: the agents' wall clamp ------------------------------------------------------------------
@@ -39,16 +40,15 @@ def test_agent_bound_is_half_arena_minus_margin() -> None:
 
 
 def test_wall_clamp_keeps_the_stored_velocity() -> None:
-    state = AgentState(14.45, -14.45, 0.1, -0.08, False, 2.0, None, None)
-    out = move_agent(state, 14.5)
-    assert (out.x, out.y) == (14.5, -14.5)
-    assert (out.vx, out.vy) == (0.1, -0.08)
+    w = world()
+    w.world.agents[0], w.world.agent_commands[0] = (14.45, -14.45), (0.1, -0.08)
+    w.world.move_agents()
+    assert w.world.agents[0] == (14.5, -14.5)
+    assert w.world.agent_commands[0] == (0.1, -0.08)
 
 
 def test_move_inside_the_arena_adds_the_velocity() -> None:
-    out = move_agent(AgentState(1.0, 2.0, 0.1, -0.05, False, 2.0, None, None), 14.5)
-    assert (out.x, out.y) == pytest.approx((1.1, 1.95))
-    assert (out.vx, out.vy) == (0.1, -0.05)
+    assert moved((1.0, 2.0), (0.1, -0.05), 14.5) == pytest.approx((1.1, 1.95))
 
 
 def test_agent_pushing_into_a_wall_keeps_its_velocity_as_inertia() -> None:

@@ -12,6 +12,8 @@
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <!-- /diagnostics (bob_interfaces.diagnostics) -->
+  <exec_depend>diagnostic_msgs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -10,10 +10,15 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <!-- nav_msgs/Odometry: the pose input with pose_type:=odometry -->
+  <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>lifecycle_msgs</exec_depend>
   <!-- /clock, read by rclpy when the agent runs with use_sim_time -->
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>bob_interfaces</exec_depend>
+  <!-- the inbox's rows are checked all at once (bob_agent.inbox) -->
+  <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -11,6 +11,9 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numba</exec_depend>
@@ -18,6 +21,9 @@
   <exec_depend>python3-pil</exec_depend>
   <exec_depend>python3-dask</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <!-- rosbags (bag writing and reading) is on PyPI only: rosdep's pip key -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>bob_interfaces</exec_depend>
   <exec_depend>bob_agent</exec_depend>
   <exec_depend>bob_target</exec_depend>

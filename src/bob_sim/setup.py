@@ -13,12 +13,14 @@ setup(
     license="Apache-2.0",
     python_requires=">=3.11",
     packages=find_packages(exclude=["test"]),
+    package_data={"bob_sim.viewing": ["static/*.html", "static/*.js", "static/*.css"]},
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
     ],
     install_requires=["setuptools"],
+    extras_require={"test": ["pytest"]},  # colcon test runs pytest on test/
     zip_safe=False,
     entry_points={
         "console_scripts": [
@@ -26,6 +28,8 @@ setup(
             "bob-fleet = bob_sim.ros.orchestrator:main",
             "bob-world = bob_sim.ros.world_node:main",
             "bob-agent-host = bob_sim.ros.agent_host:main",
+            "bob-markers = bob_sim.ros.markers:main",
+            "bob-view = bob_sim.ros.view_node:main",
         ]
     },
 )

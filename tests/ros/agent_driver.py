@@ -87,7 +87,7 @@ def check_event_run(report: dict, steps: int, params: dict) -> None:
     """Beacons and commands equal the pure handling of the same inputs, bit for bit; counts published."""
     beacons, commands = replay(report["inputs"], params)
     assert [b for b in report["beacons"] if b[1] != 0] == beacons  # less the step-0 readiness hellos
-    got = [(c["ns"], c["vx"], c["vy"]) for c in report["commands"]]
+    got = [(c["ns"], c["vx"], c["vy"]) for c in report["commands"] if c["ns"] != 0]  # and their commands
     assert got == [(c.step * messages.NS_PER_S, c.vx, c.vy) for c in commands]
     assert len(commands) == steps and sum(c.vx != 0.0 for c in commands) > steps // 2
     assert report["rejected"] == {"beacon_unknown_sender": steps}

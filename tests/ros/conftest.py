@@ -88,3 +88,17 @@ def batch_result(overrides: dict) -> BatchSimulation:
     sim = BatchSimulation(scenario, replicas=1)
     sim.advance(scenario.run.steps)
     return sim
+
+
+def run_fleet_as(fleet_class: type, argv: list[str], **kwargs) -> tuple[int, object]:
+    """Run a FleetRun subclass in this process with bob-fleet's options; (status, run)."""
+    from bob_sim.ros import fleet_options, orchestrator
+
+    args = orchestrator.build_parser().parse_args(argv)
+    fleet_options.check_options(args)
+    lease = orchestrator.DomainLease()
+    try:
+        fleet = fleet_class(orchestrator.scenario_from(args), args, lease.domain_id, **kwargs)
+        return fleet.run(), fleet
+    finally:
+        lease.release()

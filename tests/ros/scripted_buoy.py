@@ -4,6 +4,10 @@ the agent publishes, and prints it as JSON. Runs in the domain and transport of 
     python tests/ros/scripted_buoy.py event --base 1000 --steps 12        (the agent steps on each pose)
     python tests/ros/scripted_buoy.py timer --base 1000                   (the agent steps on sim time)
     python tests/ros/scripted_buoy.py lifecycle                           (drives bob-agent-lifecycle)
+    python tests/ros/scripted_buoy.py qos                                 (the agent's input endpoints)
+
+`--reliability best_effort` publishes pose and detections as a BEST_EFFORT sensor driver does;
+`--pose-type odometry` the pose as nav_msgs/Odometry (as robot_localization does).
 
 Each inbox holds rows of buoys 1 and 2 (of a 3-buoy fleet) at most 2 steps old, some with a sighting,
 and one row of buoy 9, which is not in the fleet. `inputs` in the report lists every message sent, so a
@@ -20,6 +24,8 @@ import rclpy
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
+from nav_msgs.msg import Odometry
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, String, UInt8
 
@@ -44,13 +50,25 @@ def inbox_rows(step: int) -> list[messages.BeaconRow]:
     return rows
 
 
+def odometry(pose: PoseStamped) -> Odometry:
+    msg = Odometry(header=pose.header, child_frame_id="base_link")
+    msg.pose.pose = pose.pose
+    return msg
+
+
 class Buoy:
-    def __init__(self, ns: str = NS) -> None:
+    def __init__(self, ns: str = NS, reliability: str = "reliable", pose_type: str = "pose_stamped") -> None:
         self.node = rclpy.create_node("scripted_buoy")
         qos = topics.STEP_QOS
+        sensor_qos = QoSProfile(
+            history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy[reliability.upper()],
+            durability=DurabilityPolicy.VOLATILE,
+        )  # fmt: skip
+        self.odometry = pose_type == "odometry"
+        pose_kind = Odometry if self.odometry else PoseStamped
         self.clock_pub = self.node.create_publisher(Clock, topics.CLOCK, qos)
-        self.pose_pub = self.node.create_publisher(PoseStamped, f"{ns}/{topics.POSE}", qos)
-        self.detections_pub = self.node.create_publisher(PoseArray, f"{ns}/{topics.DETECTIONS}", qos)
+        self.pose_pub = self.node.create_publisher(pose_kind, f"{ns}/{topics.POSE}", sensor_qos)
+        self.detections_pub = self.node.create_publisher(PoseArray, f"{ns}/{topics.DETECTIONS}", sensor_qos)
         self.inbox_pub = self.node.create_publisher(Float64MultiArray, f"{ns}/{topics.INBOX}", qos)
         self.beacons: list[list[float]] = []
         self.commands: list[dict] = []
@@ -90,6 +108,22 @@ class Buoy:
         if not self.spin_until(lambda: all(p.get_subscription_count() for p in pubs)):
             raise SystemExit("the agent never subscribed to pose, detections and inbox")
 
+    def prove_inputs(self) -> None:
+        """The world's start-up round trip: probes on the three inputs until the agent's hello (a step-0
+        beacon) shows that it hears each (a first best-effort message sent on matching alone may be lost)."""
+        stamp = self.step_clock.stamp(0)
+
+        def answered() -> bool:
+            pose = messages.pose_stamped(0.0, 0.0, stamp)
+            self.pose_pub.publish(odometry(pose) if self.odometry else pose)
+            self.detections_pub.publish(messages.pose_array([], stamp))
+            self.inbox_pub.publish(messages.probe_inbox())
+            self.spin_for(0.1)
+            return any(b[1] == 0 for b in self.beacons)
+
+        if not self.spin_until(answered):
+            raise SystemExit("the agent never answered the start-up probe")
+
     def publish_clock(self, ns: int) -> None:
         self.clock_ns = ns
         self.clock_pub.publish(Clock(clock=messages.Time(sec=ns // messages.NS_PER_S, nanosec=ns % messages.NS_PER_S)))
@@ -97,7 +131,8 @@ class Buoy:
     def send_inputs(self, step: int, seen: list[tuple[float, float]]) -> None:
         stamp = self.step_clock.stamp(step)
         x, y = own_position(step)
-        self.pose_pub.publish(messages.pose_stamped(x, y, stamp))
+        pose = messages.pose_stamped(x, y, stamp)
+        self.pose_pub.publish(odometry(pose) if self.odometry else pose)
         self.detections_pub.publish(messages.pose_array(seen, stamp))
         self.inputs += [
             {"kind": "pose", "step": step, "x": x, "y": y},
@@ -126,6 +161,7 @@ class Buoy:
 
 def run_event(buoy: Buoy, base: int, steps: int, clock: bool) -> None:
     buoy.wait_for_agent()
+    buoy.prove_inputs()
     for step in range(base, base + steps):
         if clock:
             buoy.publish_clock(step * messages.NS_PER_S)
@@ -199,20 +235,41 @@ def run_lifecycle(buoy: Buoy) -> None:
     buoy.report(log=log, states=states, bad=bad)
 
 
+def run_qos(buoy: Buoy) -> None:
+    """The reliability of the agent's subscriptions to its inputs, and whether this node's publishers
+    matched them, once the agent has subscribed to all three (and 2 s more for matching)."""
+    names = {topic: f"{NS}/{topic}" for topic in (topics.POSE, topics.DETECTIONS, topics.INBOX)}
+
+    def agent_endpoints() -> dict[str, list]:
+        infos = {t: buoy.node.get_subscriptions_info_by_topic(name) for t, name in names.items()}
+        return {t: [i for i in found if i.node_name == "agent"] for t, found in infos.items()}
+
+    if not buoy.spin_until(lambda: all(agent_endpoints().values())):
+        raise SystemExit("the agent never subscribed to pose, detections and inbox")
+    buoy.spin_for(2.0)
+    pubs = {topics.POSE: buoy.pose_pub, topics.DETECTIONS: buoy.detections_pub, topics.INBOX: buoy.inbox_pub}
+    endpoints = {t: found[0].qos_profile.reliability.name for t, found in agent_endpoints().items()}
+    print(json.dumps({"reliability": endpoints, "matched": {t: p.get_subscription_count() for t, p in pubs.items()}}))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("mode", choices=("event", "timer", "lifecycle"))
+    parser.add_argument("mode", choices=("event", "timer", "lifecycle", "qos"))
     parser.add_argument("--base", type=int, default=1)
     parser.add_argument("--steps", type=int, default=10)
     parser.add_argument("--no-clock", action="store_true")
+    parser.add_argument("--reliability", choices=("reliable", "best_effort"), default="reliable")
+    parser.add_argument("--pose-type", choices=("pose_stamped", "odometry"), default="pose_stamped")
     args = parser.parse_args()
     rclpy.init()
-    buoy = Buoy()
+    buoy = Buoy(reliability=args.reliability, pose_type=args.pose_type)
     try:
         if args.mode == "event":
             run_event(buoy, args.base, args.steps, clock=not args.no_clock)
         elif args.mode == "timer":
             run_timer(buoy, args.base)
+        elif args.mode == "qos":
+            run_qos(buoy)
         else:
             run_lifecycle(buoy)
     finally:

@@ -14,6 +14,7 @@ from conftest import PY, fleet_command
         ("bob_agent.node", "v_max:=-1.0", "v_max"),
         ("bob_agent.node", "speed_rule:=fast", "speed_rule"),
         ("bob_agent.node", "r_max:=1.0", "r_max"),
+        ("bob_agent.node", "pose_type:=gps", "pose_type='gps': one of pose_stamped, odometry"),
         ("bob_target.node", "policy:=hide", "policy"),
         ("bob_target.node", "arena:=-3.0", "arena"),
         ("bob_sim.ros.world_node", "mode:=bogus", "mode"),
@@ -37,6 +38,9 @@ def test_a_node_rejects_a_bad_parameter(module: str, override: str, named: str) 
         (["--timeout", "nan"], "--timeout"),
         (["--domain-id", "500"], "--domain-id"),
         (["--set", "bogus=1"], "bogus"),
+        (["--link-loss", "1.5"], "radio.loss=1.5: a finite number in [0.0, 1.0]"),
+        (["--set", "engine.update_order=sequential"], "engine.update_order='sequential': synchronous in a fleet"),
+        (["--replicas", "2"], "run.replicas=2: 1 in a fleet"),
     ],
 )
 def test_the_orchestrator_rejects_bad_options_before_starting_anything(tmp_path, args, named) -> None:
@@ -51,7 +55,8 @@ def test_the_orchestrator_rejects_bad_options_before_starting_anything(tmp_path,
 def test_the_agent_node_runs_alone_and_takes_its_id_from_the_namespace() -> None:
     code = (
         "import rclpy; from bob_interfaces import spinning; from bob_agent.node import AgentNode;"
-        "spinning.init(['x', '--ros-args', '-r', '__ns:=/bob_7']); n = AgentNode(); print(n.buoy_id, n.params.k);"
+        "spinning.init(['x', '--ros-args', '-r', '__ns:=/fleet_a/bob_7']); n = AgentNode();"
+        "print(n.buoy_id, n.params.k);"
         "n.destroy_node(); rclpy.try_shutdown()"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)

@@ -10,7 +10,9 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import run_fleet, start_fleet, wait_for_json
+import yaml
+from conftest import run_fleet, run_fleet_as, start_fleet, wait_for_json
+from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 
@@ -119,12 +121,7 @@ def test_the_world_waits_for_a_late_recorder(tmp_path: Path) -> None:
             threading.Timer(3.0, os.kill, (self.recorder.pid, signal.SIGCONT)).start()
 
     run_dir = tmp_path / "run"
-    args = orchestrator.build_parser().parse_args([*SMALL, "--steps", "100", "--out", str(run_dir), "--json"])
-    lease = orchestrator.DomainLease()
-    try:
-        assert LateRecorder(orchestrator.scenario_from(args), args, lease.domain_id).run() == 0
-    finally:
-        lease.release()
+    assert run_fleet_as(LateRecorder, [*SMALL, "--steps", "100", "--out", str(run_dir), "--json"])[0] == 0
     result = json.loads((run_dir / "run.json").read_text())
     assert result["ok"] and result["startup_s"] >= 2.0 and result["bag"]["complete"]  # normally ready in 0.3 s
     bag = read_bag(run_dir / "bag")
@@ -179,3 +176,27 @@ def test_a_killed_recorder_loses_only_what_was_not_yet_committed(tmp_path: Path)
     last = len(bag[topics.CLOCK])
     assert 0 < last < result["steps"]  # committed once a second: at least the first second is in
     assert_contiguous_up_to(bag, last)
+
+
+def test_an_mcap_recording_holds_every_step_and_reads_with_an_independent_reader(tmp_path: Path) -> None:
+    run_dir = tmp_path / "run"
+    argv = [*SMALL, "--steps", "100", "--seed", "2", "--storage", "mcap", "--out", str(run_dir), "--json"]
+    assert run_fleet_as(orchestrator.FleetRun, argv)[0] == 0
+    result = json.loads((run_dir / "run.json").read_text())
+    assert result["ok"] and result["bag"]["complete"]
+    storage = run_dir / "bag" / "bag.mcap"
+    assert storage.is_file() and not (run_dir / "bag" / "bag.db3").exists()
+    metadata = yaml.safe_load((run_dir / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert metadata["storage_identifier"] == "mcap"
+    bag = read_bag(run_dir / "bag")
+    for name in PER_STEP:
+        assert steps_of(bag[name]) == list(range(1, 101)), name
+    running = recompute(bag, result["config"]["world"]["sensing_radius"])
+    assert running[-1] == (result["xi"], result["theta"])
+    with open(storage, "rb") as stream:  # the MCAP project's own reader
+        counts: dict[str, int] = {}
+        for _, channel, _ in make_reader(stream).iter_messages():
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+    info = json.loads((run_dir / "bag" / "bob.json").read_text())
+    assert counts == {k: v for k, v in info["message_counts"].items() if v}
+    assert info["format"].startswith("rosbag2 version 9, mcap storage")

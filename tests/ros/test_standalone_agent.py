@@ -13,6 +13,7 @@ ROOT = Path(__file__).resolve().parents[2]
 # The ROS wheels the agent imports (rclpy with Fast DDS, the message packages of its topics), and the
 # build tools of the two packages.
 WHEELS = ("ros-jazzy-rclpy", "ros-jazzy-std-msgs", "ros-jazzy-geometry-msgs", "ros-jazzy-rosgraph-msgs")
+WHEELS += ("ros-jazzy-nav-msgs", "ros-jazzy-diagnostic-msgs")
 WHEELS += ("setuptools", "wheel")
 PIP_TIMEOUT_S = 900
 
@@ -55,7 +56,8 @@ def test_the_installed_agent_has_no_bob_sim_and_declares_what_it_needs(venv: Pat
     found, module, requires = done.stdout.strip().splitlines()
     assert found == "None"  # bob_sim cannot be imported there
     assert "site-packages" in module and str(ROOT) not in module  # a real install, not the checkout
-    assert requires == "['setuptools'] ['setuptools']"
+    only = "[\"pytest ; extra == 'test'\", 'setuptools']"  # setuptools; pytest only for `colcon test`
+    assert requires == f"{only} {only}"
     for script in ("bob-agent", "bob-agent-lifecycle"):
         assert (venv / "bin" / script).is_file()
 

@@ -7,6 +7,15 @@ mirror these functions, give bit-identical results.
 import math
 from collections.abc import Iterable
 
+Point = tuple[float, float]
+
+
+def within(a: Point, b: Point, radius: float) -> bool:
+    """|a - b| <= radius, compared in squares."""
+    dx = a[0] - b[0]
+    dy = a[1] - b[1]
+    return dx * dx + dy * dy <= radius * radius
+
 
 def power(base: float, exponent: float) -> float:
     """base ** exponent, by exact repeated squaring when the exponent is a whole number."""

@@ -7,36 +7,22 @@ MessageError naming the reason; nodes drop it and count the reason, and never cr
 import math
 from array import array
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TwistStamped
-from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension, UInt32MultiArray
+from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension, MultiArrayLayout, UInt32MultiArray
 
-from bob_interfaces.topics import BEACON_FIELDS, FRAME
+from bob_interfaces.beacon import (  # noqa: F401 - BeaconRow, MessageError, beacon_values: part of this API
+    BEACON_FIELDS,
+    FIELDS,
+    BeaconRow,
+    MessageError,
+    beacon_row,
+    beacon_values,
+)
+from bob_interfaces.topics import FRAME
 
 NS_PER_S = 1_000_000_000
-FIELDS = len(BEACON_FIELDS)
-
-
-class MessageError(ValueError):
-    """A message that cannot be used; `reason` is a short counter key."""
-
-    def __init__(self, reason: str) -> None:
-        super().__init__(reason)
-        self.reason = reason
-
-
-@dataclass(frozen=True)
-class BeaconRow:
-    """One buoy's broadcast: position, own sighting (or none), and the mode it recorded this step."""
-
-    sender: int
-    step: int
-    x: float
-    y: float
-    sighting: tuple[float, float, int] | None
-    tracking: bool
 
 
 class StepClock:
@@ -96,10 +82,17 @@ def pose_stamped(x: float, y: float, stamp: Time) -> PoseStamped:
 def read_pose(msg: PoseStamped, clock: StepClock, scale: float = 1.0, exact: bool = True) -> tuple[int, float, float]:
     """(step, x, y) in model units (positions divided by metres per unit); `exact=False` takes the
     step a stamp falls in instead of requiring a stamp on a step boundary."""
-    _in_frame(msg.header)
-    x, y = msg.pose.position.x, msg.pose.position.y
+    return read_position(msg.header, msg.pose.position, clock, scale, exact)
+
+
+def read_position(
+    header: Header, position: Point, clock: StepClock, scale: float = 1.0, exact: bool = True
+) -> tuple[int, float, float]:
+    """`read_pose` of any stamped message holding a position (PoseStamped, nav_msgs/Odometry)."""
+    _in_frame(header)
+    x, y = position.x, position.y
     _finite(x, y)
-    return _step(msg.header.stamp, clock, exact), x / scale, y / scale
+    return _step(header.stamp, clock, exact), x / scale, y / scale
 
 
 def pose_array(points: Sequence[tuple[float, float]], stamp: Time) -> PoseArray:
@@ -138,12 +131,6 @@ def read_twist(msg: TwistStamped, clock: StepClock) -> tuple[int, float, float]:
     return clock.step_of(msg.header.stamp), vx, vy
 
 
-def beacon_values(row: BeaconRow) -> list[float]:
-    has = row.sighting is not None
-    sx, sy, st = row.sighting if has else (0.0, 0.0, 0)
-    return [row.sender, row.step, row.x, row.y, float(has), sx, sy, st, float(row.tracking)]
-
-
 def beacon_rows_message(rows: Sequence[Sequence[float]]) -> Float64MultiArray:
     """A beacon (one row) or an inbox (many rows) as a labelled 2-D Float64MultiArray."""
     msg = Float64MultiArray()
@@ -175,23 +162,10 @@ def read_beacon_rows_each(msg: Float64MultiArray) -> list[BeaconRow | MessageErr
     rows: list[BeaconRow | MessageError] = []
     for start in range(0, len(data), FIELDS):
         try:
-            rows.append(_beacon_row(data[start : start + FIELDS]))
+            rows.append(beacon_row(data[start : start + FIELDS]))
         except MessageError as error:
             rows.append(error)
     return rows
-
-
-def _beacon_row(values: Sequence[float]) -> BeaconRow:
-    sender, step, x, y, has, sx, sy, st, mode = values
-    _finite(sender, step, x, y, has, sx, sy, st, mode)
-    if sender < 0 or step < 0 or not float(sender).is_integer() or not float(step).is_integer():
-        raise MessageError("bad_id_or_step")
-    sighting = None
-    if has:
-        if st < 0 or not float(st).is_integer():
-            raise MessageError("bad_sighting_step")
-        sighting = (sx, sy, int(st))
-    return BeaconRow(int(sender), int(step), x, y, sighting, bool(mode))
 
 
 def modes_message(step: int, modes: Sequence[int]) -> UInt32MultiArray:
@@ -207,3 +181,42 @@ def read_modes(msg: UInt32MultiArray) -> tuple[int, list[int]]:
     if len(msg.data) < 1:
         raise MessageError("bad_shape")
     return int(msg.data[0]), [int(m) for m in msg.data[1:]]
+
+
+# ---- start-up probes: the world's step-0 messages on a node's inputs, answered by the node's hello ----
+
+PROBE = "probe"
+
+
+def probe_inbox() -> Float64MultiArray:
+    """A start-up probe on an inbox topic: no rows, its one layout dimension labelled PROBE (an inbox never is)."""
+    return Float64MultiArray(layout=MultiArrayLayout(dim=[MultiArrayDimension(label=PROBE, size=0, stride=0)]))
+
+
+def is_probe(msg: PoseStamped | PoseArray | Float64MultiArray) -> bool:
+    """Whether `msg` is a start-up probe: a stamped message of step 0 (stamp zero), or `probe_inbox()`."""
+    if isinstance(msg, Float64MultiArray):
+        return len(msg.data) == 0 and len(msg.layout.dim) == 1 and msg.layout.dim[0].label == PROBE
+    return msg.header.stamp.sec == 0 and msg.header.stamp.nanosec == 0
+
+
+class Probes:
+    """Which of a node's input topics a start-up probe has arrived on; `complete` once all have."""
+
+    def __init__(self, parts: Sequence[str]) -> None:
+        self.parts, self.got = frozenset(parts), set()
+
+    def take(self, part: str, msg: PoseStamped | PoseArray | Float64MultiArray) -> bool:
+        """True (and noted) if `msg` is a probe, which the node must not handle as an input."""
+        if not is_probe(msg):
+            return False
+        self.got.add(part)
+        return True
+
+    @property
+    def complete(self) -> bool:
+        return self.got >= self.parts
+
+    def reset(self) -> None:
+        """Forget the probes seen (to notice the next complete probe)."""
+        self.got.clear()

@@ -5,6 +5,7 @@ batch simulator draw the same numbers without sharing any generator state. The h
 finaliser applied in a fixed chain; `bob_sim.engine.jit_random` mirrors it for compiled code.
 """
 
+import math
 from enum import IntEnum
 
 MASK64 = (1 << 64) - 1
@@ -22,6 +23,7 @@ class StreamKind(IntEnum):
     TARGET = 3
     AGENT = 4
     LINK = 5  # index: the receiving buoy
+    AGENT_NOISE = 6  # index: the buoy; its sensing noise and detection draws (MODEL.md section 9.2)
 
 
 def mix64(z: int) -> int:
@@ -48,3 +50,10 @@ def uniform(key: int, stream: int, step: int, draw: int) -> float:
     h = mix64(h ^ mix64(step + 2 * GOLDEN))
     h = mix64(h ^ mix64(draw + 3 * GOLDEN))
     return (h >> 11) * _UNIT
+
+
+def normal_pair(u1: float, u2: float) -> tuple[float, float]:
+    """Two independent N(0, 1) numbers from two U[0, 1) numbers (Box-Muller; 1 - u1 keeps the log finite)."""
+    radius = math.sqrt(-2.0 * math.log(1.0 - u1))
+    angle = 2.0 * math.pi * u2
+    return radius * math.cos(angle), radius * math.sin(angle)

@@ -9,12 +9,15 @@ a node was seen to hang.
 import faulthandler
 import signal
 import sys
+import time
 from collections.abc import Callable, Iterable, Sequence
 
 import rclpy
+from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rclpy.signals import SignalHandlerOptions
 
 from bob_interfaces.validation import ParameterError
@@ -32,6 +35,14 @@ class StopFlag:
 
     def stop(self, *_: object) -> None:
         self.stopped = True
+
+
+def wait_for_acks(publishers: Iterable[Publisher], seconds: float) -> None:
+    """Let every reader acknowledge what the publishers sent, before the process exits (a reader was
+    seen to miss the last messages otherwise); bounded, as a dead node's reader never acknowledges."""
+    deadline = time.monotonic() + seconds
+    for publisher in publishers:
+        publisher.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
 
 
 def init(args: list[str] | None = None) -> StopFlag:

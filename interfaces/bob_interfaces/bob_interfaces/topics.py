@@ -1,10 +1,19 @@
 """The topic contract: names, QoS profiles and the layout of array-encoded messages.
 
 Per-buoy topics are relative names (nodes run in namespace /bob_<i>); targets in /target_<m>.
+A fleet run under a namespace NS (`bob-fleet --namespace NS`) has every name under /NS: the nodes at
+the root of the fleet (world, metrics, recorder, viewers) run in /NS and the buoys in /NS/bob_<i>; the
+fleet-wide names, absolute here, are remapped by `fleet_remaps`.
 See interfaces/bob_interfaces/TOPICS.md for types, publishers, subscribers and rates.
 """
 
+import re
+
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos_overriding_options import QoSOverridingOptions
+
+from bob_interfaces.beacon import BEACON_FIELDS, DEAD, SEARCH, TRACK  # noqa: F401 - part of the contract
+from bob_interfaces.validation import ParameterError
 
 # per buoy (relative to /bob_<i>)
 POSE = "pose"
@@ -13,7 +22,7 @@ BEACON = "beacon"
 INBOX = "inbox"
 CMD_VEL = "cmd_vel"
 MODE = "mode"
-REJECTED = "rejected"  # std_msgs/String: JSON {reason: count} of the inputs the agent rejected
+REJECTED = "rejected"  # std_msgs/String: JSON {reason: count} of the inputs the agent (or target) rejected
 # per target (relative to /target_<m>)
 TARGET_POSE = "pose"
 TARGET_CONTACTS = "contacts"
@@ -26,15 +35,60 @@ SWARM_TARGETS = "/swarm/targets"
 SWARM_MODES = "/swarm/modes"
 METRICS_XI = "/metrics/xi"
 METRICS_THETA = "/metrics/theta"
+DIAGNOSTICS = "/diagnostics"  # diagnostic_msgs/DiagnosticArray, from every agent and the world (1 Hz)
+SWARM_MARKERS = "/swarm/markers"  # visualization_msgs/MarkerArray, from the markers node (bob-fleet --markers)
+FLEET_WIDE = (CLOCK, SWARM_AGENTS, SWARM_TARGETS, SWARM_MODES, METRICS_XI, METRICS_THETA, DIAGNOSTICS, SWARM_MARKERS)
 FRAME = "map"
 
+# A fleet namespace: ROS name tokens joined by '/' (a leading '/' optional), at most NAMESPACE_LENGTH long.
+NAME_TOKEN = r"[A-Za-z_][A-Za-z0-9_]*"
+NAMESPACE_FORM = re.compile(rf"/?{NAME_TOKEN}(/{NAME_TOKEN})*")
+NAMESPACE_LENGTH = 100
 
-def buoy_namespace(index: int) -> str:
-    return f"/bob_{index}"
+
+def fleet_namespace(value: str, option: str = "--namespace") -> str:
+    """`value` as a fleet namespace, fully qualified ("/a/b"); "" for none. ParameterError naming `option`
+    and the allowed form for anything else."""
+    if value == "":
+        return ""
+    if len(value) > NAMESPACE_LENGTH or not NAMESPACE_FORM.fullmatch(value):
+        raise ParameterError(
+            option, value,
+            f"a ROS namespace of at most {NAMESPACE_LENGTH} characters: name tokens of letters, digits and "
+            "underscores, not starting with a digit, joined by '/' (a leading '/' optional), e.g. fleet_a or "
+            "/sea/fleet_a",
+        )  # fmt: skip
+    return "/" + value.lstrip("/")
 
 
-def target_namespace(index: int) -> str:
-    return f"/target_{index}"
+def fleet_remaps(fleet: str) -> list[tuple[str, str]]:
+    """The remap rules (from, to) that push each fleet-wide name under the fleet namespace `fleet` (none
+    for ""). Every node of a namespaced fleet gets them: its namespace moves only its relative names, and
+    rclpy's TimeSource subscribes the absolute /clock."""
+    return [(name, fleet + name) for name in FLEET_WIDE] if fleet else []
+
+
+def remap_arguments(fleet: str) -> list[str]:
+    """`fleet_remaps(fleet)` as `--ros-args` arguments (-r FROM:=TO ...)."""
+    return [arg for source, target in fleet_remaps(fleet) for arg in ("-r", f"{source}:={target}")]
+
+
+def buoy_name(index: int) -> str:
+    """Buoy `index`'s name, and its topics' prefix relative to the fleet's root (bob_<i>)."""
+    return f"bob_{index}"
+
+
+def target_name(index: int) -> str:
+    return f"target_{index}"
+
+
+def buoy_namespace(index: int, fleet: str = "") -> str:
+    """The node namespace of buoy `index` in the fleet namespace `fleet` (/bob_<i>, or /NS/bob_<i>)."""
+    return f"{fleet}/{buoy_name(index)}"
+
+
+def target_namespace(index: int, fleet: str = "") -> str:
+    return f"{fleet}/{target_name(index)}"
 
 
 # Every per-step topic: reliable, volatile, keep_last 10 (a lockstep step never has more in flight).
@@ -54,9 +108,37 @@ LATCHED_QOS = QoSProfile(
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )  # fmt: skip
 
-# Beacon rows (std_msgs/Float64MultiArray, one row per beacon; an inbox holds many rows).
-BEACON_FIELDS = ("sender", "step", "x", "y", "has_sighting", "sighting_x", "sighting_y", "sighting_step", "mode")
-SEARCH, TRACK, DEAD = 0, 1, 255
+
+# The agent's inputs as a buoy's drivers publish them: pose and detections BEST_EFFORT (a subscription
+# that accepts BEST_EFFORT and RELIABLE publishers alike), the inbox RELIABLE. Each is overridable from a
+# params file (`qos_overrides./bob_<i>/pose.subscription.reliability`, `.depth`, `.history`); a fleet
+# sets pose and detections to RELIABLE, as the world publishes them, so lockstep never loses one.
+AGENT_INPUT_RELIABILITY = {
+    POSE: ReliabilityPolicy.BEST_EFFORT,
+    DETECTIONS: ReliabilityPolicy.BEST_EFFORT,
+    INBOX: ReliabilityPolicy.RELIABLE,
+}
+QOS_OVERRIDES = QoSOverridingOptions.with_default_policies()  # history, depth, reliability
+
+
+def agent_input_qos(topic: str) -> QoSProfile:
+    """A fresh default profile of an agent input (rclpy writes the overrides into the profile it is given)."""
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=10, reliability=AGENT_INPUT_RELIABILITY[topic],
+        durability=DurabilityPolicy.VOLATILE,
+    )  # fmt: skip
+
+
+def reliability_override(topic: str) -> dict[str, dict[str, dict[str, str]]]:
+    """The params-file entry that makes an agent's subscription to `topic` (fully qualified) RELIABLE."""
+    return {topic: {"subscription": {"reliability": "reliable"}}}
+
+
+# /diagnostics, as diagnostic_updater publishes it: reliable, volatile.
+DIAGNOSTICS_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)  # fmt: skip
 
 
 def contract(agents: int, targets: int) -> dict[str, tuple[str, QoSProfile]]:
@@ -68,6 +150,7 @@ def contract(agents: int, targets: int) -> dict[str, tuple[str, QoSProfile]]:
         SWARM_MODES: ("std_msgs/msg/UInt32MultiArray", SNAPSHOT_QOS),
         METRICS_XI: ("std_msgs/msg/Float64", SNAPSHOT_QOS),
         METRICS_THETA: ("std_msgs/msg/Float64", SNAPSHOT_QOS),
+        DIAGNOSTICS: ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS_QOS),
     }
     for i in range(agents):
         ns = buoy_namespace(i)
@@ -84,4 +167,5 @@ def contract(agents: int, targets: int) -> dict[str, tuple[str, QoSProfile]]:
         fleet[f"{ns}/{TARGET_CONTACTS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
         fleet[f"{ns}/{TARGET_OTHERS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
         fleet[f"{ns}/{TARGET_CMD_VEL}"] = ("geometry_msgs/msg/TwistStamped", STEP_QOS)
+        fleet[f"{ns}/{REJECTED}"] = ("std_msgs/msg/String", LATCHED_QOS)
     return fleet

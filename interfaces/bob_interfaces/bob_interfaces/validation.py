@@ -51,7 +51,7 @@ def check_int(name: str, value: object, low: int | None = None, high: int | None
 
     Integers beyond 64 bits are refused whatever the bounds.
     """
-    allowed = _range_text("an integer", low, high)
+    allowed = range_text("an integer", low, high)
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ParameterError(name, value, allowed)
     if isinstance(value, float) and not value.is_integer():  # also nan and inf
@@ -72,7 +72,7 @@ def check_float(
     low_open: bool = False,
 ) -> float:
     """Return `value` as a finite float in [low, high] ((low, high] when low_open), or raise."""
-    allowed = _range_text("a finite number", low, high, low_open)
+    allowed = range_text("a finite number", low, high, low_open)
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ParameterError(name, value, allowed)
     try:
@@ -95,7 +95,7 @@ def check_choice(name: str, value: object, choices: Iterable[str]) -> str:
     return value
 
 
-def _range_text(kind: str, low: float | None, high: float | None, low_open: bool = False) -> str:
+def range_text(kind: str, low: float | None, high: float | None, low_open: bool = False) -> str:
     if low is not None and high is not None:
         return f"{kind} in {'(' if low_open else '['}{low}, {high}]"
     if low is not None:

@@ -15,7 +15,7 @@ from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackRet
 
 from bob_agent.node import PARAMETERS, AgentPorts, core_from
 from bob_interfaces import spinning
-from bob_interfaces.ros_params import declare
+from bob_interfaces.ros_params import declare, values
 from bob_interfaces.validation import ParameterError
 
 
@@ -24,17 +24,18 @@ class LifecycleAgentNode(LifecycleNode):
 
     def __init__(self, namespace: str | None = None) -> None:
         super().__init__("agent", namespace=namespace or "")
-        declare(self, PARAMETERS)
+        declare(self, PARAMETERS, read_only=False)
         self.ports: AgentPorts | None = None
         self.finished = False  # shut down: the program ends
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         try:
-            core = core_from(self)
+            value = values(self, PARAMETERS)
+            core = core_from(self, value)
+            self.ports = AgentPorts(self, core, value["rate"], value["pose_type"], active=False)
         except ParameterError as error:
             self.get_logger().error(f"configure failed: parameter rejected: {error}")
             return TransitionCallbackReturn.FAILURE
-        self.ports = AgentPorts(self, core, self.get_parameter("rate").value, active=False)
         return TransitionCallbackReturn.SUCCESS
 
     def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:

@@ -4,84 +4,71 @@ Inputs are only what a buoy has: its pose, its detections and the beacons its ra
 inbox). Each step it perceives (pose + detections of the step) and broadcasts its beacon, then on its
 inbox picks its k nearest among the fresh beacons it holds, decides, and commands a velocity (a later
 inbox of the same step decides it again, from the perceived state). Rejected
-inputs are counted per reason and published (JSON) on `rejected`. Time is ROS time only (sim time in
-simulation): the step of a message is its stamp divided by seconds_per_step.
+inputs are counted per reason and published (JSON) on `rejected`, and with the rest of its state on
+/diagnostics once a second. Time is ROS time only (sim time in simulation): the step of a message is
+its stamp divided by seconds_per_step. Distances on every topic are metres (`metres_per_unit`).
+
+QoS of the inputs (bob_interfaces.topics.AGENT_INPUT_RELIABILITY): pose and detections BEST_EFFORT, so
+sensor drivers of either reliability match; the inbox RELIABLE. Each can be set from a params file
+through rclpy's QoS overrides, e.g. `qos_overrides./bob_3/pose.subscription.reliability: reliable`.
 
     bob-agent --ros-args -r __ns:=/bob_3 -p k:=14 -p seed:=7 -p fleet_size:=50 -p arena:=30.0
 """
 
-import json
 import re
 import sys
 
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
+from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from std_msgs.msg import Float64MultiArray, String, UInt8
+from rclpy.qos_overriding_options import InvalidQosOverridesError
+from std_msgs.msg import Float64MultiArray, UInt8
 
+from bob_agent.diagnostics import AgentDiagnostics
 from bob_agent.handling import AgentCore, Command, ModeChange, Output, Rules
-from bob_agent.params import SPEED_RULES, AgentParams
+from bob_agent.params import AgentParams
 from bob_interfaces import messages, spinning, topics
-from bob_interfaces.ros_params import BIG, declare, floating, integer, text
+from bob_interfaces.counts import CountsTopic
+from bob_interfaces.diagnostics import DiagnosticsTopic
+from bob_interfaces.params import Param, params_of
+from bob_interfaces.ros_params import declare
 from bob_interfaces.validation import ParameterError
 
-DEFAULTS = AgentParams()
-RULES = Rules(buoy_id=0)
-PARAMETERS = {
-    "buoy_id": integer(-1, "this buoy's index in the fleet (-1: from the namespace /bob_<i>)", -1, 1_000_000),
-    "seed": integer(0, "run seed of this buoy's random stream", 0, 2**63 - 1),
-    "k": integer(DEFAULTS.k, "topological neighbours used for sharing and repulsion", 1, 1_000_000),
-    "t_mem": integer(DEFAULTS.t_mem, "memory length in steps", 0, 1_000_000),
-    "v_max": floating(DEFAULTS.v_max, "maximum speed, model units per step", 1e-9, BIG),
-    "omega": floating(DEFAULTS.omega, "inertia weight", -BIG, BIG),
-    "c": floating(DEFAULTS.c, "attraction gain", 0.0, BIG),
-    "r_min": floating(DEFAULTS.r_min, "smallest repulsion radius", 1e-9, BIG),
-    "r_max": floating(DEFAULTS.r_max, "largest repulsion radius", 1e-9, BIG),
-    "dr_search": floating(DEFAULTS.dr_search, "radius growth per step while searching", 0.0, BIG),
-    "dr_track": floating(DEFAULTS.dr_track, "radius shrink per step while tracking", 0.0, BIG),
-    "exponent": floating(DEFAULTS.exponent, "repulsion exponent d", 1e-9, 64.0),
-    "eps": floating(DEFAULTS.eps, "distance floor of the repulsion", 1e-300, 1.0),
-    "speed_rule": text(DEFAULTS.speed_rule, "one of " + ", ".join(SPEED_RULES)),
-    "metres_per_unit": floating(1.0, "metres per model distance unit (hardware scale)", 1e-9, BIG),
-    "seconds_per_step": floating(1.0, "seconds of ROS time per model step", 1e-9, BIG),
-    "rate": floating(0.0, "step on a ROS-time timer at this rate in Hz (0: step on each pose+detections)", 0.0, 1000.0),
-    "fleet_size": integer(
-        RULES.fleet_size, "buoys in the fleet: beacons from other ids are rejected (0: any id)", 0, 1_000_000
-    ),
-    "arena": floating(
-        RULES.arena,
-        "side of the square arena centred on the origin, model units; positions outside it are rejected (0: no bound)",
+PARAMETERS: dict[str, Param] = {
+    **params_of(AgentParams),
+    **params_of(Rules),
+    "buoy_id": Param(-1, "this buoy's index in the fleet (-1: from the last namespace component, bob_<i>)", low=-1),
+    "seed": Param(0, "run seed of this buoy's random stream", low=0, high=2**63 - 1),
+    "rate": Param(
         0.0,
-        BIG,
-    ),
-    "beacon_max_age": integer(
-        RULES.beacon_max_age, "steps a received beacon stays usable; older ones are rejected or forgotten", 0, 1_000_000
+        "step on a ROS-time timer at this rate (0: step on each pose+detections pair)",
+        unit="Hz",
+        low=0.0,
+        high=1000.0,
     ),
 }
-STRATEGY_FIELDS = [f for f in AgentParams.__dataclass_fields__ if f in PARAMETERS]
+POSE_TYPES = {"pose_stamped": PoseStamped, "odometry": Odometry}
+PARAMETERS["pose_type"] = Param(
+    "pose_stamped",
+    "message type of the pose input: geometry_msgs/PoseStamped, or nav_msgs/Odometry (as robot_localization "
+    "publishes it; its pose.pose.position is used)",
+    choices=tuple(POSE_TYPES),
+)
+QOS_POLICIES = ("history", "depth", "reliability")
 HELLO_PERIOD_S = 0.2  # steady clock: the readiness hello, until the first step arrives
-COUNTS_PERIOD_S = 0.5  # steady clock: publish the rejection counts at most this often, when they change
 
 
-def core_from(node: Node) -> AgentCore:
-    """The agent's handling core from the node's (declared) parameters; ParameterError if inconsistent."""
-    value = {name: node.get_parameter(name).value for name in PARAMETERS}
+def core_from(node: Node, value: dict[str, object]) -> AgentCore:
+    """The agent's handling core from the node's declared parameter values; ParameterError if inconsistent."""
     buoy_id = value["buoy_id"]
     if buoy_id < 0:
-        match = re.fullmatch(r"/bob_(\d+)", node.get_namespace())
+        match = re.fullmatch(r"bob_(\d+)", node.get_namespace().rsplit("/", 1)[-1])
         if not match:
-            raise ParameterError("buoy_id", -1, "an index >= 0, or a node namespace /bob_<i> to take it from")
+            raise ParameterError("buoy_id", -1, "an index >= 0, or a node namespace ending in bob_<i> to take it from")
         buoy_id = int(match.group(1))
-    rules = Rules(
-        buoy_id=buoy_id,
-        fleet_size=value["fleet_size"],
-        arena=value["arena"],
-        beacon_max_age=value["beacon_max_age"],
-        metres_per_unit=value["metres_per_unit"],
-        seconds_per_step=value["seconds_per_step"],
-        timed=value["rate"] > 0,
-    )
-    core = AgentCore(AgentParams(**{name: value[name] for name in STRATEGY_FIELDS}), rules, value["seed"])
+    rules = Rules(**{name: value[name] for name in params_of(Rules)} | {"buoy_id": buoy_id, "timed": value["rate"] > 0})
+    core = AgentCore(AgentParams(**{name: value[name] for name in params_of(AgentParams)}), rules, value["seed"])
     if not rules.fleet_size:
         node.get_logger().warning("fleet_size is 0: beacons from any buoy id are used")
     return core
@@ -90,30 +77,53 @@ def core_from(node: Node) -> AgentCore:
 class AgentPorts:
     """The agent's topics and timers on a node, wired to its core; `active=False` holds every output."""
 
-    def __init__(self, node: Node, core: AgentCore, rate: float, active: bool = True) -> None:
+    def __init__(self, node: Node, core: AgentCore, rate: float, pose_type: str, active: bool = True) -> None:
         self.node, self.core, self.active = node, core, active
-        self.published_counts: dict[str, int] = {}
+        self.probes = messages.Probes((topics.POSE, topics.DETECTIONS, topics.INBOX))
+        inputs = (
+            (POSE_TYPES[pose_type], topics.POSE, core.on_pose),
+            (PoseArray, topics.DETECTIONS, core.on_detections),
+            (Float64MultiArray, topics.INBOX, core.on_inbox),
+        )  # first: a bad QoS override fails here, before anything else exists
+        self.subscriptions = [self._subscribe(kind, topic, method) for kind, topic, method in inputs]
         qos = topics.STEP_QOS
         self.beacon_pub = node.create_publisher(Float64MultiArray, topics.BEACON, qos)
         self.cmd_pub = node.create_publisher(TwistStamped, topics.CMD_VEL, qos)
         self.mode_pub = node.create_publisher(UInt8, topics.MODE, topics.LATCHED_QOS)
-        self.rejected_pub = node.create_publisher(String, topics.REJECTED, topics.LATCHED_QOS)
-        self.subscriptions = [
-            node.create_subscription(PoseStamped, topics.POSE, lambda m: self.handle(core.on_pose, m), qos),
-            node.create_subscription(PoseArray, topics.DETECTIONS, lambda m: self.handle(core.on_detections, m), qos),
-            node.create_subscription(Float64MultiArray, topics.INBOX, lambda m: self.handle(core.on_inbox, m), qos),
-        ]
+        self.counts = CountsTopic(node, core.rejected)
+        hardware_id = node.get_namespace().rsplit("/", 1)[-1]
+        self.diagnostics = AgentDiagnostics(node.get_fully_qualified_name(), hardware_id, core)
+        self.diagnostics_topic = DiagnosticsTopic(node, lambda: self.diagnostics.report(self.active))
         # Only the handshake and the diagnostics run on the steady clock; stepping never does. The world
         # starts /clock after every node said hello, so a hello timer on sim time would never fire.
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.hello_timer = node.create_timer(HELLO_PERIOD_S, self.say_hello, clock=steady)
-        self.timers = [self.hello_timer, node.create_timer(COUNTS_PERIOD_S, self.publish_counts, clock=steady)]
+        self.timers = [self.hello_timer]
         if rate > 0:
             self.timers.append(node.create_timer(1.0 / rate, self.tick))  # the node's ROS clock
 
-    def handle(self, method, msg) -> None:
-        if self.active:
-            self.publish(method(msg))
+    def _subscribe(self, kind: type, topic: str, method):
+        """A subscription with the input's default QoS and the params file's overrides; ParameterError
+        naming the override if one is not a valid policy value."""
+        try:
+            return self.node.create_subscription(
+                kind, topic, lambda m: self.handle(topic, method, m), topics.agent_input_qos(topic),
+                qos_overriding_options=topics.QOS_OVERRIDES,
+            )  # fmt: skip
+        except (RuntimeError, ValueError, InvalidQosOverridesError) as error:
+            name = f"qos_overrides.{self.node.resolve_topic_name(topic)}.subscription"
+            raise ParameterError(name, str(error), f"valid values of {', '.join(QOS_POLICIES)}") from error
+
+    def handle(self, topic: str, method, msg) -> None:
+        """An input to the core, unless it is the world's probe (noted for the hello). A probe complete
+        after the first step means the world declared this buoy dead (its link was down, say) and asks
+        it to prove itself again: it answers at once, and rejoins with its memory."""
+        if not self.probes.take(topic, msg):
+            if self.active:
+                self.publish(method(msg))
+        elif self.core.perceived is not None and self.probes.complete:
+            self.probes.reset()
+            self.send_hello()
 
     def tick(self) -> None:
         if self.active:
@@ -129,19 +139,21 @@ class AgentPorts:
                 self.mode_pub.publish(UInt8(data=out.mode))
 
     def say_hello(self) -> None:
-        """Announce readiness (a step-0 beacon) once the world listens, until the first step arrives."""
+        """Announce readiness on both outputs (a step-0 beacon and a step-0 zero command) once the world's
+        probe has arrived on every input: the round trip that proves this node hears and is heard. Until
+        the first step arrives."""
         if self.core.perceived is not None:
             self.hello_timer.cancel()
             return
-        matched = self.beacon_pub.get_subscription_count() > 0 and self.cmd_pub.get_subscription_count() > 0
-        if self.active and matched:
+        if self.probes.complete:
+            self.send_hello()
+
+    def send_hello(self) -> None:
+        """The hello (a step-0 beacon and a step-0 zero command), unless the node holds its outputs."""
+        if self.active:
             hello = messages.BeaconRow(self.core.buoy_id, 0, 0.0, 0.0, None, False)
             self.beacon_pub.publish(messages.beacon_rows_message([messages.beacon_values(hello)]))
-
-    def publish_counts(self) -> None:
-        if self.core.rejected != self.published_counts:
-            self.published_counts = dict(self.core.rejected)
-            self.rejected_pub.publish(String(data=json.dumps(self.published_counts, sort_keys=True)))
+            self.cmd_pub.publish(messages.twist_stamped(0.0, 0.0, self.core.clock.stamp(0)))
 
     def hold_station(self) -> None:
         """Stop acting: one zero command stamped with the current ROS time's step, then no more outputs."""
@@ -154,8 +166,10 @@ class AgentPorts:
             self.node.destroy_timer(timer)
         for sub in self.subscriptions:
             self.node.destroy_subscription(sub)
-        for pub in (self.beacon_pub, self.cmd_pub, self.mode_pub, self.rejected_pub):
+        for pub in (self.beacon_pub, self.cmd_pub, self.mode_pub):
             self.node.destroy_publisher(pub)
+        self.counts.destroy()
+        self.diagnostics_topic.destroy()
 
 
 class AgentNode(Node):
@@ -163,9 +177,9 @@ class AgentNode(Node):
 
     def __init__(self, namespace: str | None = None) -> None:
         super().__init__("agent", namespace=namespace or "")
-        declare(self, PARAMETERS)
-        self.core = core_from(self)
-        self.ports = AgentPorts(self, self.core, self.get_parameter("rate").value)
+        self.core = core_from(self, declare(self, PARAMETERS))
+        rate, pose_type = self.get_parameter("rate").value, self.get_parameter("pose_type").value
+        self.ports = AgentPorts(self, self.core, rate, pose_type)
 
     @property
     def buoy_id(self) -> int:

@@ -3,6 +3,13 @@
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from bob_interfaces.geometry import Point, within
+
+
+def coverage(agents: Sequence[Point], targets: Sequence[Point], radius: float) -> list[bool]:
+    """Per target: is at least one agent within `radius` of it (MODEL.md section 1)."""
+    return [any(within(target, agent, radius) for agent in agents) for target in targets]
+
 
 def xi(covered: int, steps: int, targets: int) -> float:
     """Xi = (covered target-steps) / (T * J); 0 for an empty run."""

@@ -99,18 +99,22 @@ def decide(
     return replace(state, encounters=encounters, **_heading_velocity(state.heading, params.speed))
 
 
-def move(state: TargetState, arena: float) -> TargetState:
-    """x += v; a coordinate beyond the wall is clamped to it and the heading reflected."""
-    half = arena / 2.0
-    x = state.x + state.vx
-    y = state.y + state.vy
-    heading = state.heading
+def reflect(x: float, y: float, vx: float, vy: float, heading: float, half: float) -> tuple[float, float, float]:
+    """(x, y) + (vx, vy) and the heading: a coordinate beyond the wall +-half is clamped, the heading reflected."""
+    x = x + vx
+    y = y + vy
     if x > half or x < -half:
         x = half if x > half else -half
         heading = 180.0 - heading if heading > 0.0 else -180.0 - heading
     if y > half or y < -half:
         y = half if y > half else -half
         heading = -heading
+    return x, y, heading
+
+
+def move(state: TargetState, arena: float) -> TargetState:
+    """x += v; a coordinate beyond the wall is clamped to it and the heading reflected."""
+    x, y, heading = reflect(state.x, state.y, state.vx, state.vy, state.heading, arena / 2.0)
     return replace(state, x=x, y=y, heading=heading)
 
 
@@ -126,6 +130,12 @@ def step(
     return move(decide(state, contacts, others, params, arena, draw), arena)
 
 
-def _heading_velocity(heading: float, speed: float) -> dict[str, float]:
+def heading_velocity(heading: float, speed: float) -> tuple[float, float]:
+    """The velocity of length `speed` along `heading` (degrees)."""
     radians = heading * DEGREE
-    return {"heading": heading, "vx": speed * math.cos(radians), "vy": speed * math.sin(radians)}
+    return speed * math.cos(radians), speed * math.sin(radians)
+
+
+def _heading_velocity(heading: float, speed: float) -> dict[str, float]:
+    vx, vy = heading_velocity(heading, speed)
+    return {"heading": heading, "vx": vx, "vy": vy}

@@ -1,4 +1,4 @@
-"""`bob-sim reproduce`: run the paper's experiments through the Dask sweep, plot them and write REPORT.md."""
+"""`bob-sim reproduce`: run the paper's experiments through the Dask sweep, plot them and write the report."""
 
 import argparse
 import contextlib
@@ -12,43 +12,49 @@ from collections.abc import Iterator
 from datetime import UTC, datetime
 from pathlib import Path
 
-from bob_interfaces.validation import ParameterError, check_int
-from bob_sim.experiments.analysis import aggregate
-from bob_sim.experiments.claims import CHECKS
-from bob_sim.experiments.figures import NAMES, Experiment, experiments
-from bob_sim.experiments.plots import PLOTS
-from bob_sim.experiments.report import RunInfo, Timing, section, write_report
+from bob_interfaces.validation import check_int
+from bob_sim.experiments import figures as registry
+from bob_sim.experiments.figure import FRESH_FIRST, Cell, Data, Figure
+from bob_sim.experiments.report import RunInfo, Timing, figures_name, section, write_report
+from bob_sim.experiments.statistics import LEVEL
 from bob_sim.experiments.sweep import run_sweep
 from bob_sim.scenario.model import MAX_SEED
 from bob_sim.version import code_version
 
-WALL = "wall.json"  # the sweep's wall seconds so far, summed over resumed invocations
+WALL = "wall.json"  # a figure's wall seconds so far, and the machine's load while it ran, over resumed invocations
+FRESH = "fresh"  # the sub-directory of a figure's rows holding its held-out cells' fresh replicas
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     parser = commands.add_parser(
         "reproduce",
-        help="regenerate the paper's figures and REPORT.md",
-        description="Run the seed paper's experiments (MODEL.md section 8) through Dask and write a PNG, the CSV "
-        "of its points and a REPORT.md section per figure.",
+        help="regenerate the paper's figures and the reproduction report",
+        description="Run the seed paper's experiments through Dask and write a PNG, the CSV of its points and a "
+        "report section per figure (REPORT.md in full mode, REPORT-quick.md with --quick).",
     )
-    parser.add_argument("--figure", required=True, metavar="NAME", help="one of " + ", ".join(NAMES) + ", or all")
-    parser.add_argument("--quick", action="store_true", help="fewer steps, coarser grids, fewer replicas")
+    parser.add_argument(
+        "--figure", required=True, metavar="NAME", help="one of " + ", ".join(registry.names()) + ", or all"
+    )
+    parser.add_argument("--quick", action="store_true", help="25,000 steps per run and coarser grids")
     parser.add_argument("--out", type=Path, metavar="DIR", help="sweep rows here (default: results/reproduce-MODE)")
-    parser.add_argument("--report", type=Path, metavar="DIR", help="REPORT.md and figures/ here (default: --out)")
+    parser.add_argument("--report", type=Path, metavar="DIR", help="the report and its figures here (default: --out)")
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="run seed (default: 0)")
     parser.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="an existing Dask scheduler")
     parser.add_argument("--workers", type=int, metavar="W", help="LocalCluster worker processes (default: cores)")
     parser.add_argument("--resume", action="store_true", help="complete the sweeps already in --out")
+    parser.add_argument("--plan", action="store_true", help="print the runs each figure needs, and run nothing")
     parser.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace) -> int:
-    chosen = experiments(args.figure)
+    chosen = registry.select(args.figure)
     check_int("--seed", args.seed, 0, MAX_SEED)
     if args.workers is not None:
         check_int("--workers", args.workers, 1)
     mode = "quick" if args.quick else "full"
+    if args.plan:
+        print(plan(chosen, args.quick))
+        return 0
     out = args.out or Path("results") / f"reproduce-{mode}"
     report_dir = args.report or out
     load, cores = os.getloadavg()[0], os.cpu_count() or 1
@@ -56,11 +62,25 @@ def handle(args: argparse.Namespace) -> int:
         started = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
         info = RunInfo(mode, args.seed, code_version(), command(args, out, report_dir), started,
                        f"{workers} Dask workers", load, cores)  # fmt: skip
-        for experiment in chosen:
-            text = reproduce(experiment, mode, args.seed, out, report_dir, address, workers, args.resume)
-            path = write_report(report_dir, info, {experiment.name: text})
-            print(f"{experiment.name}: {report_dir / 'figures' / experiment.name}.png, section in {path}", flush=True)
+        for figure in chosen:
+            text = reproduce(figure, mode, args.seed, out, report_dir, address, workers, args.resume)
+            path = write_report(report_dir, info, registry.names(), {figure.name: text})
+            print(f"{figure.name}: {report_dir / figures_name(mode) / figure.name}.png, section in {path}", flush=True)
     return 0
+
+
+def plan(chosen: list[Figure], quick: bool) -> str:
+    """A table of the runs each figure needs in this mode (held-out cells counted as if none coincide)."""
+    lines = ["figure            grid runs  fresh runs (at most)  total runs  steps per run"]
+    total = 0
+    for figure in chosen:
+        grid, fresh = figure.runs(quick)
+        total += grid + fresh
+        lines.append(
+            f"{figure.name:<17} {grid:>9,}  {fresh:>20,}  {grid + fresh:>10,}  {figure.settings(quick).steps:>13,}"
+        )
+    lines.append(f"{'all':<17} {'':>9}  {'':>20}  {total:>10,}")
+    return "\n".join(lines)
 
 
 def command(args: argparse.Namespace, out: Path, report_dir: Path) -> str:
@@ -96,52 +116,79 @@ def cluster(scheduler: str | None, workers: int | None) -> Iterator[tuple[str, i
 
 
 def reproduce(
-    experiment: Experiment, mode: str, seed: int, out: Path, report_dir: Path, address: str, workers: int, resume: bool
+    figure: Figure, mode: str, seed: int, out: Path, report_dir: Path, address: str, workers: int, resume: bool
 ) -> str:
-    """Run one experiment's sweep, write its CSV and PNG; its REPORT.md section."""
-    from tqdm import tqdm
+    """Run one figure's grid, then its held-out cells on fresh replicas; write its CSV and PNG; its report section."""
+    settings = figure.settings(mode == "quick")
+    overrides = {**figure.fixed, "run.steps": settings.steps, "run.seed": seed}
+    directory = out / figure.name
+    record = directory / WALL
+    earlier = json.loads(record.read_text()) if resume and record.exists() else {}
+    started, load = time.perf_counter(), os.getloadavg()[0]
+    ran = 0  # runs made by this invocation
 
-    settings = experiment.settings(mode == "quick")
-    overrides = {**experiment.overrides, "run.steps": settings.steps, "run.seed": seed}
-    record = out / experiment.name / WALL
-    before = json.loads(record.read_text())["wall_s"] if resume and record.exists() else 0.0
-    started = time.perf_counter()
-    with tqdm(unit="run", file=sys.stderr, dynamic_ncols=True, desc=experiment.name) as bar:
+    def sweep(label: str, points: list, replicas: int, where: Path, first_replica: int = 0) -> list[dict]:
+        from tqdm import tqdm
 
-        def progress(done: int, total: int) -> None:
-            bar.total, bar.n = total, done
-            bar.refresh()
+        nonlocal ran
+        done_so_far: list[int] = []  # the first call reports the runs already done
+        with tqdm(unit="run", file=sys.stderr, dynamic_ncols=True, desc=label) as bar:
 
-        rows = run_sweep(
-            experiment.scenario,
-            overrides,
-            list(settings.points),
-            settings.replicas,
-            out / experiment.name,
-            address,
-            None,
-            resume,
-            progress,
-        )
-    wall = before + time.perf_counter() - started
-    record.write_text(json.dumps({"wall_s": wall}) + "\n")
-    points = aggregate(rows, experiment.keys)
-    figures = report_dir / "figures"
-    write_points(figures / f"{experiment.name}.csv", points, settings.steps, seed)
-    found = CHECKS[experiment.name](points)
-    title = f"{experiment.title} ({mode}: {settings.steps:,} steps, {settings.replicas} replicas, mean ± SE)"
-    PLOTS[experiment.name](points, found, title, figures / f"{experiment.name}.png")
-    timing = Timing(wall, sum(r["elapsed_s"] for r in rows), len(rows), settings.steps, workers)
-    return section(experiment, mode, found, timing, seed)
+            def progress(done: int, total: int) -> None:
+                done_so_far.append(done)
+                bar.total, bar.n = total, done
+                bar.refresh()
+
+            grid = [figure.overrides(p) for p in points]
+            rows = run_sweep(figure.scenario, overrides, grid, replicas, where, address, None, resume, progress,
+                             first_replica=first_replica, compact=True)  # fmt: skip
+        ran += done_so_far[-1] - done_so_far[0]
+        return rows
+
+    rows = sweep(figure.name, list(settings.grid), settings.replicas, directory)
+    choice = figure.table(rows)
+    held_out = list(figure.held_out(choice))
+    fresh_rows = (
+        sweep(f"{figure.name} fresh", held_out, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []
+    )
+    wall = earlier.get("wall_s", 0.0) + (time.perf_counter() - started if ran else 0.0)  # re-analysis is free
+    loads = earlier.get("loads", []) + ([load, os.getloadavg()[0]] if ran else [])
+    record.write_text(json.dumps({"wall_s": wall, "loads": loads}) + "\n")
+    data = Data(choice, figure.table(fresh_rows))
+    found = figure.check(data)
+    pictures = report_dir / figures_name(mode)
+    write_points(pictures / f"{figure.name}.csv", figure, data, settings.steps, seed)
+    fresh = f", {settings.fresh} fresh at held-out cells" if held_out else ""
+    title = (
+        f"{figure.title} ({mode}: {settings.steps:,} steps, {settings.replicas} replicas{fresh}; bands: {LEVEL:.0%} CI)"
+    )
+    figure.plot(data, found, title, pictures / f"{figure.name}.png")
+    every = rows + fresh_rows
+    cpu = all("cpu_s" in r for r in every)  # rows written before the CPU time was recorded have only elapsed_s
+    core_s = sum(r["cpu_s"] if cpu else r["elapsed_s"] for r in every)
+    versions = tuple(sorted({r["version"] for r in every}))
+    timing = Timing(wall, core_s, len(every), settings.steps, workers, "CPU" if cpu else "wall", tuple(loads), versions)
+    return section(figure, mode, found, timing, seed, len(held_out))
 
 
-def write_points(path: Path, points: list[dict], steps: int, seed: int) -> None:
-    """The aggregated points as CSV, each row with steps, seed and code version."""
-    if not points:
-        raise ParameterError("points", 0, "at least one aggregated point")
+def write_points(path: Path, figure: Figure, data: Data, steps: int, seed: int) -> None:
+    """The points as CSV (the grid's, then the held-out cells' fresh ones), with steps, seed and code version."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    rows = [{**p, "steps": steps, "seed": seed, "version": code_version()} for p in points]
+    version = code_version()
     with path.open("w", newline="") as handle:
-        writer = csv.DictWriter(handle, list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+        writer = csv.writer(handle)
+        writer.writerow([*figure.keys, "replicas_of", "replicas", *_columns("xi"), *_columns("theta"), "steps", "seed",
+                         "version"])  # fmt: skip
+        for kind, cells in (("grid", data.choice), ("fresh", data.fresh)):
+            for point, cell in cells.items():
+                writer.writerow([*point, kind, cell.replicas, *_values(cell, "xi"), *_values(cell, "theta"), steps,
+                                 seed, version])  # fmt: skip
+
+
+def _columns(metric: str) -> list[str]:
+    return [f"{metric}_mean", f"{metric}_se", f"{metric}_low", f"{metric}_high"]
+
+
+def _values(cell: Cell, metric: str) -> list[float]:
+    value = getattr(cell, metric)
+    return [value.value, value.se, *value.interval()]

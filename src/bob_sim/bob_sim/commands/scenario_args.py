@@ -19,6 +19,9 @@ SHORTCUTS = {
     "steps": "run.steps",
     "seed": "run.seed",
     "replicas": "run.replicas",
+    "radio_range": "radio.range",
+    "radio_loss": "radio.loss",
+    "radio_delay": "radio.delay",
 }
 
 
@@ -37,6 +40,13 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, metavar="T", help="steps per replica")
     parser.add_argument("--seed", type=int, metavar="S", help="run seed")
     parser.add_argument("--replicas", type=int, metavar="R", help="independent replicas")
+    parser.add_argument("--radio-range", type=float, metavar="R", help="beacons are heard from at most this far")
+    parser.add_argument(
+        "--radio-loss", "--link-loss", dest="radio_loss", type=float, metavar="P", help="beacon loss probability"
+    )
+    parser.add_argument(
+        "--radio-delay", "--link-delay", dest="radio_delay", type=int, metavar="D", help="beacon delay: up to D steps"
+    )
     parser.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE",
         help="any parameter, as section.name=value or an unambiguous name=value (repeatable)",

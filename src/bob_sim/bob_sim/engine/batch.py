@@ -11,10 +11,11 @@ import numpy as np
 from bob_agent import strategy
 from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
 from bob_metrics.metrics import theta, xi
-from bob_sim.engine import kernels
+from bob_sim.engine import kernels, sea
 from bob_sim.scenario import Scenario
 from bob_sim.world.kinematics import agent_bound
 from bob_sim.world.placement import agent_start, target_start
+from bob_sim.world.sensing import SensingParams
 from bob_target import policy
 
 POLICY_CODES = {"evasive": kernels.EVASIVE, "waypoint": kernels.WAYPOINT, "flee": kernels.FLEE}
@@ -51,6 +52,21 @@ def kernel_params(scenario: Scenario) -> np.ndarray:
         "free_waypoint": target.free_motion == "waypoint",
         "reach": target.waypoint_reach,
         "timeout": target.waypoint_timeout,
+        "radio_range": -1.0 if scenario.radio.range is None else scenario.radio.range,
+        "loss": scenario.radio.loss,
+        "max_age": scenario.radio.max_age,
+        "pose_sigma": scenario.sensing.pose_sigma,
+        "p_detect": scenario.sensing.p_detect,
+        "detect_sigma": scenario.sensing.detect_sigma,
+        "adapt": agent.adapt != "none",
+        "adapt_target": agent.adapt_target,
+        "adapt_rate": agent.adapt_rate,
+        "adapt_gain": agent.adapt_gain,
+        "adapt_per_target": agent.adapt_per_target,
+        "adapt_separation": agent.adapt_separation,
+        "k_max": scenario.agents - 1,
+        "k_repulsion": agent.k_repulsion,
+        "symmetric": agent.network == "symmetric",
     }
     for name, value in values.items():
         record[name] = value
@@ -72,18 +88,28 @@ class BatchSimulation:
         self.params = kernel_params(scenario)
         self.agents = np.zeros((self.replicas, n), kernels.AGENT_DTYPE)
         self.targets = np.zeros((self.replicas, j), kernels.TARGET_DTYPE)
-        others = [[o for o in range(n) if o != i] for i in range(n)]
-        self.order = np.tile(np.array(others, dtype=np.int64).reshape(n, n - 1), (self.replicas, 1, 1))
+        # Each agent's neighbour list, nearest first; it starts as any k_max others (kernels.nearest_neighbours).
+        k_max = int(max(self.agent_k.max(), scenario.agent.k_repulsion))
+        others = [[o for o in range(n) if o != i][:k_max] for i in range(n)]
+        self.neighbours = np.tile(np.array(others, dtype=np.int64).reshape(n, k_max), (self.replicas, 1, 1))
         for r, key in enumerate(int(k) for k in self.keys):
             for i in range(n):
                 x, y = agent_start(key, i, arena)
-                self.agents[r, i] = (x, y, 0.0, 0.0, scenario.agent.r_min, False, False, 0, 0, 0, False, 0, 0, 0)
+                state = strategy.initial_state(x, y, scenario.agent_params(i))
+                self.agents[r, i] = (x, y, 0.0, 0.0, state.radius, False, False, 0, 0, 0, False, 0, 0, 0, state.kappa,
+                                     state.engagement, state.in_sight)  # fmt: skip
             for m in range(j):
                 stream = stream_id(StreamKind.TARGET, m)
                 o = policy.initial_state(
                     *target_start(key, m, arena), arena, lambda d, s=stream, k=key: uniform(k, s, 0, d)
                 )
                 self.targets[r, m] = (o.x, o.y, o.heading, o.vx, o.vy, o.wx, o.wy, o.timer, o.encounters, 0)
+        # At sea (MODEL.md section 9) or with an adaptive k: the held beacons and those in flight (engine.sea).
+        self.at_sea = not scenario.radio.ideal or scenario.sensing != SensingParams() or scenario.agent.adapt != "none"
+        if self.at_sea:
+            self.held = np.zeros((self.replicas, sea.FIELDS, n, n))
+            self.flight = np.zeros((self.replicas, scenario.radio.delay + 1, sea.FIELDS, n, n))
+            self.held[:, sea.STEP] = self.flight[:, :, sea.STEP] = sea.NONE
         self.t = 0
         self.window = scenario.run.window
         self.win_covered = np.zeros((self.replicas, 0), np.int64)
@@ -99,10 +125,16 @@ class BatchSimulation:
     def advance(self, steps: int) -> None:
         """Run `steps` more steps of every replica."""
         self._ensure_windows(self.t + steps)
-        kernels.advance(
-            self.agents, self.targets, self.order, self.agent_k, self.agent_vmax, self.params, self.keys,
-            self.t, steps, self.window, self.win_covered, self.win_tracking,
-        )  # fmt: skip
+        if self.at_sea:
+            sea.advance(
+                self.agents, self.targets, self.agent_k, self.agent_vmax, self.params, self.keys, self.held,
+                self.flight, self.t, steps, self.window, self.win_covered, self.win_tracking,
+            )  # fmt: skip
+        else:
+            kernels.advance(
+                self.agents, self.targets, self.neighbours, self.agent_k, self.agent_vmax, self.params, self.keys,
+                self.t, steps, self.window, self.win_covered, self.win_tracking,
+            )  # fmt: skip
         self.t += steps
 
     def run(self, steps: int, chunk: int = 0, progress: Callable[[int], None] | None = None) -> None:
@@ -128,6 +160,9 @@ class BatchSimulation:
                 float(a["radius"]),
                 strategy.Sighting(float(a["sx"]), float(a["sy"]), int(a["st"])) if a["has_sighting"] else None,
                 strategy.Sighting(float(a["px"]), float(a["py"]), int(a["pt"])) if a["has_attraction"] else None,
+                float(a["kappa"]),
+                float(a["engagement"]),
+                float(a["in_sight"]),
             )
             for a in self.agents[replica]
         ]

@@ -19,6 +19,8 @@ _UNIT = 1.0 / (1 << 53)
 
 AGENT = np.uint64(int(StreamKind.AGENT))
 TARGET = np.uint64(int(StreamKind.TARGET))
+LINK = np.uint64(int(StreamKind.LINK))
+AGENT_NOISE = np.uint64(int(StreamKind.AGENT_NOISE))
 
 
 @njit(cache=True)

@@ -1,9 +1,11 @@
 """Compiled step kernels of the batch simulator (numba), mirroring the pure model line by line.
 
-Each function here restates a function of bob_agent.strategy, bob_target.policy or bob_sim.world in
-the same floating-point operation order, so that the batch engine reproduces the reference engine
-bit for bit (tests/test_batch_equivalence.py holds them equal). State lives in structured arrays with
-the replica as the first axis; replicas run in parallel threads.
+The scalar helpers of the pure model (bob_interfaces.geometry, bob_target.policy) are compiled as
+they are; the rest restates bob_agent.strategy, bob_target.policy and bob_sim.world in the same
+floating-point operation order, so that the batch engine reproduces the reference engine bit for bit
+(tests/test_batch_equivalence.py holds them equal). State lives in structured arrays with the
+replica as the first axis; replicas run in parallel threads. benchmarks/profile_step.py times the
+phases of a step.
 """
 
 import math
@@ -11,13 +13,17 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from bob_interfaces import geometry
 from bob_sim.engine.jit_random import AGENT, TARGET, stream_id, uniform
+from bob_target import policy
+from bob_target.policy import PER_RADIAN
 
 AGENT_DTYPE = np.dtype(
     [
         ("x", "f8"), ("y", "f8"), ("vx", "f8"), ("vy", "f8"), ("radius", "f8"), ("tracking", "?"),
         ("has_sighting", "?"), ("sx", "f8"), ("sy", "f8"), ("st", "i8"),
-        ("has_attraction", "?"), ("px", "f8"), ("py", "f8"), ("pt", "i8"),
+        ("has_attraction", "?"), ("px", "f8"), ("py", "f8"), ("pt", "i8"), ("kappa", "f8"), ("engagement", "f8"),
+        ("in_sight", "f8"),
     ]
 )  # fmt: skip
 TARGET_DTYPE = np.dtype(
@@ -37,51 +43,50 @@ PARAMS_DTYPE = np.dtype(
         ("policy", "i8"), ("speed", "f8"), ("t_limit", "i8"), ("t_evade", "i8"), ("d_tt", "f8"),
         ("t_radius", "f8"), ("t_exponent", "f8"), ("t_eps", "f8"), ("strict", "?"), ("free_waypoint", "?"),
         ("reach", "f8"), ("timeout", "i8"),
+        # the sea (MODEL.md section 9; radio_range < 0: unlimited) and the adaptive k (bob_sim.engine.sea)
+        ("radio_range", "f8"), ("loss", "f8"), ("max_age", "i8"), ("pose_sigma", "f8"), ("p_detect", "f8"),
+        ("detect_sigma", "f8"), ("adapt", "?"), ("adapt_target", "f8"), ("adapt_rate", "f8"), ("adapt_gain", "f8"),
+        ("adapt_per_target", "f8"), ("adapt_separation", "f8"), ("k_max", "i8"),
+        # docs/SPLIT-K.md: the repulsion neighbour count (0: k_i) and the symmetric network
+        ("k_repulsion", "i8"), ("symmetric", "?"),
     ]
 )  # fmt: skip
 EVASIVE, WAYPOINT, FLEE = 0, 1, 2
-DEGREE = math.pi / 180.0
-PER_RADIAN = 180.0 / math.pi
+NO_SIGHTING = -1  # the snapshot's sighting time of an agent without one (real times are >= 1)
+UNROLLED_EXPONENT = 6.0  # the model's d: repulsion passes it as a constant, so power() compiles to 3 products
+
+# The pure model's scalar helpers, compiled as written (power is inlined where it is called).
+power = njit(cache=True, inline="always")(geometry.power)
+repulsion_strength = njit(cache=True)(geometry.repulsion_strength)
+cap_speed = njit(cache=True)(geometry.cap_speed)
+heading_velocity = njit(cache=True)(policy.heading_velocity)
+reflect = njit(cache=True)(policy.reflect)
+uniform_point = njit(cache=True)(policy.uniform_point)
 
 
-@njit(cache=True)
-def power(base, exponent):
-    n = int(exponent)
-    if n != exponent:
-        return base**exponent
-    result = 1.0
-    while n:
-        if n & 1:
-            result *= base
-        base *= base
-        n >>= 1
-    return result
-
-
-@njit(cache=True)
-def repulsion(x, y, src_x, src_y, count, strength, exponent, eps):
+@njit(cache=True, inline="always")
+def _repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d2):
     vx = vy = 0.0
     for q in range(count):
-        dx = x - src_x[q]
-        dy = y - src_y[q]
-        r = max(math.sqrt(dx * dx + dy * dy), eps)
+        j = index[q]
+        dx = x - src_x[j]
+        dy = y - src_y[j]
+        r = max(math.sqrt(dx * dx + dy * dy if known_d2 is None else known_d2[q]), eps)
         scale = power(strength / r, exponent) / r
         vx += scale * dx
         vy += scale * dy
     return vx, vy
 
 
-@njit(cache=True)
-def repulsion_strength(radius, count):
-    return math.sqrt(math.pi * radius * radius / count)
+@njit(cache=True, inline="always")
+def repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d2=None):
+    """geometry.repulsion from the sources (src_x[j], src_y[j]) for j in index[:count], in that order.
 
-
-@njit(cache=True)
-def cap_speed(vx, vy, v_max):
-    speed = math.sqrt(vx * vx + vy * vy)
-    if speed > v_max:
-        return v_max * vx / speed, v_max * vy / speed
-    return vx, vy
+    `known_d2[q]`, when given, is source q's squared distance as already computed (the same bits).
+    """
+    if exponent == UNROLLED_EXPONENT:
+        return _repulsion(x, y, src_x, src_y, index, count, strength, UNROLLED_EXPONENT, eps, known_d2)
+    return _repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d2)
 
 
 # ---- targets (bob_target.policy) ----
@@ -90,9 +95,7 @@ def cap_speed(vx, vy, v_max):
 @njit(cache=True)
 def set_heading(o, heading, speed):
     o.heading = heading
-    radians = heading * DEGREE
-    o.vx = speed * math.cos(radians)
-    o.vy = speed * math.sin(radians)
+    o.vx, o.vy = heading_velocity(heading, speed)
 
 
 @njit(cache=True)
@@ -101,8 +104,7 @@ def steer_to_waypoint(o, p, key, m, t):
     dy = o.wy - o.y
     if math.sqrt(dx * dx + dy * dy) <= p.reach or o.timer >= p.timeout:
         stream = stream_id(TARGET, m)
-        o.wx = p.arena * (uniform(key, stream, t, 0) - 0.5)
-        o.wy = p.arena * (uniform(key, stream, t, 1) - 0.5)
+        o.wx, o.wy = uniform_point(uniform(key, stream, t, 0), uniform(key, stream, t, 1), p.arena)
         o.timer = 0
     else:
         o.timer += 1
@@ -110,16 +112,17 @@ def steer_to_waypoint(o, p, key, m, t):
 
 
 @njit(cache=True)
-def flee(o, src_x, src_y, count, p):
+def flee(o, src_x, src_y, index, count, p):
     strength = repulsion_strength(p.t_radius, count)
-    vx, vy = repulsion(o.x, o.y, src_x, src_y, count, strength, p.t_exponent, p.t_eps)
+    vx, vy = repulsion(o.x, o.y, src_x, src_y, index, count, strength, p.t_exponent, p.t_eps)
     o.heading = math.atan2(vy, vx) * PER_RADIAN
     o.vx, o.vy = cap_speed(vx, vy, p.speed)
     o.encounters += 1
 
 
 @njit(cache=True)
-def target_decide(o, cx, cy, n_contacts, ox, oy, n_others, p, key, m, t):
+def target_decide(o, m, agent_x, agent_y, contact, n_contacts, tx0, ty0, near, p, key, t):
+    """Rules 1-4 for target m; contacts are agent_x/y[contact[:n_contacts]], tx0/ty0 all start positions."""
     if p.policy == WAYPOINT:
         steer_to_waypoint(o, p, key, m, t)
         return
@@ -132,16 +135,15 @@ def target_decide(o, cx, cy, n_contacts, ox, oy, n_others, p, key, m, t):
         return
     if p.policy == EVASIVE:
         n_near = 0
-        for q in range(n_others):
-            if (ox[q] - o.x) * (ox[q] - o.x) + (oy[q] - o.y) * (oy[q] - o.y) <= p.d_tt * p.d_tt:
-                ox[n_near] = ox[q]
-                oy[n_near] = oy[q]
+        for q in range(tx0.shape[0]):
+            if q != m and (tx0[q] - o.x) * (tx0[q] - o.x) + (ty0[q] - o.y) * (ty0[q] - o.y) <= p.d_tt * p.d_tt:
+                near[n_near] = q
                 n_near += 1
         if n_near > 0:
-            flee(o, ox, oy, n_near, p)
+            flee(o, tx0, ty0, near, n_near, p)
             return
     if n_contacts > 0:
-        flee(o, cx, cy, n_contacts, p)
+        flee(o, agent_x, agent_y, contact, n_contacts, p)
         return
     encounters = max(o.encounters - 1, 0) if not p.strict else 0
     if p.free_waypoint:
@@ -151,56 +153,30 @@ def target_decide(o, cx, cy, n_contacts, ox, oy, n_others, p, key, m, t):
     o.encounters = encounters
 
 
-@njit(cache=True)
-def target_move(o, arena):
-    half = arena / 2.0
-    x = o.x + o.vx
-    y = o.y + o.vy
-    heading = o.heading
-    if x > half or x < -half:
-        x = half if x > half else -half
-        heading = 180.0 - heading if heading > 0.0 else -180.0 - heading
-    if y > half or y < -half:
-        y = half if y > half else -half
-        heading = -heading
-    o.x = x
-    o.y = y
-    o.heading = heading
-
-
 # ---- one step of one replica (bob_sim.engine.reference.ReferenceWorld.step) ----
 
 
 @njit(cache=True)
-def step_targets(agents, targets, p, key, t, scratch_x, scratch_y, tx0, ty0, ox, oy):
-    """Phase A: coverage from the agents' start positions, then each target's policy. Returns #covered."""
-    n_agents = agents.shape[0]
-    n_targets = targets.shape[0]
+def step_targets(targets, snap_x, snap_y, p, key, t, contact, tx0, ty0, near):
+    """Phase A: coverage from the agents' start positions (snap), then each target's policy. Returns #covered."""
     rho2 = p.rho * p.rho
-    for m in range(n_targets):
+    for m in range(targets.shape[0]):
         tx0[m] = targets[m].x
         ty0[m] = targets[m].y
     covered = 0
-    for m in range(n_targets):
+    for m in range(targets.shape[0]):
         n_contacts = 0
-        for i in range(n_agents):
-            dx = tx0[m] - agents[i].x
-            dy = ty0[m] - agents[i].y
+        for i in range(snap_x.shape[0]):
+            dx = tx0[m] - snap_x[i]
+            dy = ty0[m] - snap_y[i]
             if dx * dx + dy * dy <= rho2:
-                scratch_x[n_contacts] = agents[i].x
-                scratch_y[n_contacts] = agents[i].y
+                contact[n_contacts] = i
                 n_contacts += 1
         if n_contacts > 0:
             covered += 1
-        n_others = 0
-        for q in range(n_targets):
-            if q != m:
-                ox[n_others] = tx0[q]
-                oy[n_others] = ty0[q]
-                n_others += 1
         o = targets[m]
-        target_decide(o, scratch_x, scratch_y, n_contacts, ox, oy, n_others, p, key, m, t)
-        target_move(o, p.arena)
+        target_decide(o, m, snap_x, snap_y, contact, n_contacts, tx0, ty0, near, p, key, t)
+        o.x, o.y, o.heading = reflect(o.x, o.y, o.vx, o.vy, o.heading, p.arena / 2.0)
     return covered
 
 
@@ -235,60 +211,128 @@ def perceive_all(agents, targets, p, t):
             a.py = a.sy
             a.pt = t
             a.tracking = True
-        if a.has_sighting and t - a.st > p.t_mem:
-            a.has_sighting = False
-        if a.has_attraction and t - a.pt > p.t_mem:
-            a.has_attraction = False
-            a.tracking = False
+        expire_memory(a, p, t)
     return tracking
 
 
-@njit(cache=True)
-def nearest_neighbours(i, snap_x, snap_y, k, order, order_d2):
-    """Sort `order` (the other agents, in last step's order) by (squared distance, index); k nearest first.
+@njit(cache=True, inline="always")
+def expire_memory(a, p, t):
+    """B.3: a sighting or attraction older than t_mem is cleared; without an attraction the agent searches."""
+    if a.has_sighting and t - a.st > p.t_mem:
+        a.has_sighting = False
+    if a.has_attraction and t - a.pt > p.t_mem:
+        a.has_attraction = False
+        a.tracking = False
 
-    Agents move little per step, so last step's order is nearly sorted and the insertion sort does
-    few shifts. The result depends only on the positions, never on the order it started from.
+
+@njit(cache=True, inline="always")
+def insert(nbr, nbr_d2, slot, j, d2):
+    """Put (d2, j) into the list nbr[:slot + 1], sorted by (d2, index), that holds nbr[:slot] sorted."""
+    while slot > 0 and (nbr_d2[slot - 1] > d2 or (nbr_d2[slot - 1] == d2 and nbr[slot - 1] > j)):
+        nbr_d2[slot] = nbr_d2[slot - 1]
+        nbr[slot] = nbr[slot - 1]
+        slot -= 1
+    nbr_d2[slot] = d2
+    nbr[slot] = j
+
+
+@njit(cache=True, inline="always")
+def squared_distance(snap_x, snap_y, i, j):
+    dx = snap_x[j] - snap_x[i]
+    dy = snap_y[j] - snap_y[i]
+    return dx * dx + dy * dy
+
+
+@njit(cache=True, inline="always")
+def distances_from(i, snap_x, snap_y, dist2):
+    """Agent i's row and column of the squared-distance table (the same bits both ways)."""
+    for j in range(snap_x.shape[0]):
+        d2 = squared_distance(snap_x, snap_y, i, j)
+        dist2[i, j] = d2
+        dist2[j, i] = d2
+
+
+@njit(cache=True, inline="always")
+def nearest_neighbours(i, d2_from_i, k, nbr, nbr_d2, listed):
+    """The k other agents nearest to agent i, by (squared distance, index), into nbr[:k]; returns their count.
+
+    d2_from_i[j] is the squared distance from agent i to agent j. nbr[:k] comes in holding any k
+    distinct other agents: last step's neighbours, nearly the answer. Sorted by their new distances,
+    they are the answer unless some other agent is now nearer than the k-th of them; one branch-free
+    count over all agents tells, and only then are the nearer ones inserted (`listed`, all False
+    between calls, marks the list's members). The result depends only on the distances. A filter
+    on the candidates (a radio range) would be one more condition in the count and the insertion,
+    and fewer than k heard would end the list early.
     """
-    for q in range(order.shape[0]):
-        j = order[q]
-        dx = snap_x[j] - snap_x[i]
-        dy = snap_y[j] - snap_y[i]
-        order_d2[q] = dx * dx + dy * dy
-    for q in range(1, order.shape[0]):
-        d2 = order_d2[q]
-        j = order[q]
-        slot = q
-        while slot > 0 and (order_d2[slot - 1] > d2 or (order_d2[slot - 1] == d2 and order[slot - 1] > j)):
-            order_d2[slot] = order_d2[slot - 1]
-            order[slot] = order[slot - 1]
-            slot -= 1
-        order_d2[slot] = d2
-        order[slot] = j
+    for q in range(k):
+        j = nbr[q]
+        insert(nbr, nbr_d2, q, j, d2_from_i[j])
+    worst, last = nbr_d2[k - 1], nbr[k - 1]
+    nearer = 0  # agents other than i whose (d2, index) is at most that of the k-th: k, unless one came nearer
+    for j in range(d2_from_i.shape[0]):
+        d2 = d2_from_i[j]
+        nearer += (j != i) & ((d2 < worst) | ((d2 == worst) & (j <= last)))
+    if nearer > k:  # some agent came nearer: insert each one that is not listed yet
+        for q in range(k):
+            listed[nbr[q]] = True
+        for j in range(d2_from_i.shape[0]):
+            d2 = d2_from_i[j]
+            if (j != i) & (not listed[j]) & ((d2 < nbr_d2[k - 1]) | ((d2 == nbr_d2[k - 1]) & (j < nbr[k - 1]))):
+                insert(nbr, nbr_d2, k - 1, j, d2)
+        listed[:] = False
     return k
 
 
-@njit(cache=True)
-def decide_and_move(i, a, k, v_max, snap, order, order_d2, nb_x, nb_y, p, key, t):
-    """Phases C and D for agent i, reading neighbours from the snapshot arrays."""
-    snap_x, snap_y, snap_hs, snap_sx, snap_sy, snap_st = snap
-    n = nearest_neighbours(i, snap_x, snap_y, k, order, order_d2)
-    # C.2: one-hop sharing of neighbours' own sightings.
-    found = False
-    newest_t = 0
-    newest_x = newest_y = 0.0
+@njit(cache=True, inline="always")
+def repulsion_k(k, p):
+    """How many of an agent's nearest neighbours repel (bob_agent.params.AgentParams.repulsion_k)."""
+    return k if p.k_repulsion == 0 else p.k_repulsion
+
+
+@njit(cache=True, inline="always")
+def listed_k(k, p):
+    """How many nearest neighbours an agent's list holds: enough to share with and to repel from."""
+    return max(k, repulsion_k(k, p))
+
+
+@njit(cache=True, inline="always")
+def symmetric_neighbours(i, d2_from_i, row, nbr, agent_k, k, heard, heard_d2, listed):
+    """bob_agent.strategy.symmetric_neighbours: the k nearest of agent i (row[:k]) and every agent j that has
+    i among its own agent_k[j] nearest (nbr[j]), into heard[:n] by (squared distance, index); returns n."""
+    for q in range(k):
+        listed[row[q]] = True
+    n = 0
+    for j in range(d2_from_i.shape[0]):
+        member = listed[j]
+        if not member and j != i:
+            for q in range(agent_k[j]):
+                if nbr[j, q] == i:
+                    member = True
+                    break
+        if member:
+            insert(heard, heard_d2, n, j, d2_from_i[j])
+            n += 1
+    for q in range(k):
+        listed[row[q]] = False
+    return n
+
+
+@njit(cache=True, inline="always")
+def share(a, nbr, n, snap_st, snap_sx, snap_sy):
+    """C.2: one-hop sharing of the n neighbours' own sightings (the first holder of the newest wins).
+
+    Sets the attraction and the mode.
+    """
+    newest_t = NO_SIGHTING
+    holder = 0
     for q in range(n):
-        j = order[q]
-        nb_x[q] = snap_x[j]
-        nb_y[q] = snap_y[j]
-        if snap_hs[j] and (not found or snap_st[j] > newest_t):
-            found = True
+        j = nbr[q]
+        if snap_st[j] > newest_t:
             newest_t = snap_st[j]
-            newest_x = snap_sx[j]
-            newest_y = snap_sy[j]
-    if found and (not a.has_sighting or newest_t > a.st):
+            holder = j
+    if newest_t != NO_SIGHTING and (not a.has_sighting or newest_t > a.st):
         a.has_attraction = True
-        a.px, a.py, a.pt = newest_x, newest_y, newest_t
+        a.px, a.py, a.pt = snap_sx[holder], snap_sy[holder], newest_t
         a.has_sighting = False
         a.tracking = True
     elif a.has_sighting:
@@ -298,24 +342,36 @@ def decide_and_move(i, a, k, v_max, snap, order, order_d2, nb_x, nb_y, p, key, t
     else:
         a.has_attraction = False
         a.tracking = False
-    # C.3: attraction velocity.
+
+
+@njit(cache=True, inline="always")
+def attraction_velocity(i, a, p, key, t):
+    """C.3: omega * v, plus c * r * (p_att - x) with this step's draw r when there is an attraction."""
     ax = p.omega * a.vx
     ay = p.omega * a.vy
     if a.has_attraction:
         r = uniform(key, stream_id(AGENT, i), t, 0)
         ax = p.omega * a.vx + p.c * r * (a.px - a.x)
         ay = p.omega * a.vy + p.c * r * (a.py - a.y)
-    # C.4: adaptive repulsion.
+    return ax, ay
+
+
+@njit(cache=True, inline="always")
+def repulsion_velocity(a, k, nbr, nbr_d2, n, snap_x, snap_y, p):
+    """C.4: the adapted radius and the repulsion from the n neighbours."""
     radius = a.radius
     if not a.tracking and radius < p.r_max:
         radius = radius + p.dr_search
     elif a.tracking and radius > p.r_min:
         radius = radius - p.dr_track
     strength = repulsion_strength(radius, k)
-    rx, ry = repulsion(a.x, a.y, nb_x, nb_y, n, strength, p.exponent, p.eps)
-    # D: speed rule, move, wall clamp (the stored velocity is not clamped).
-    vx = ax + rx
-    vy = ay + ry
+    rx, ry = repulsion(a.x, a.y, snap_x, snap_y, nbr, n, strength, p.exponent, p.eps, nbr_d2)
+    return radius, rx, ry
+
+
+@njit(cache=True, inline="always")
+def move(a, vx, vy, radius, v_max, p):
+    """D: speed rule, move, wall clamp (the stored velocity is not clamped)."""
     if p.normalise:
         speed = math.sqrt(vx * vx + vy * vy)
         if speed > 0.0:
@@ -329,56 +385,87 @@ def decide_and_move(i, a, k, v_max, snap, order, order_d2, nb_x, nb_y, p, key, t
     a.y = min(max(a.y + vy, -p.bound), p.bound)
 
 
-@njit(cache=True)
-def step_replica(agents, targets, order, agent_k, agent_vmax, p, key, t, work):
+@njit(cache=True, inline="always")
+def snapshot_sighting(j, a, snap_st, snap_sx, snap_sy):
+    snap_st[j] = a.st if a.has_sighting else NO_SIGHTING
+    snap_sx[j] = a.sx
+    snap_sy[j] = a.sy
+
+
+# A step allocates nothing, so it runs without numba's reference counting (_nrt=False): with it, every
+# array handed to an inlined phase function was counted up and down once per agent, atomically, which
+# cost about a third of the step (benchmarks/profile_step.py).
+@njit(cache=True, _nrt=False)
+def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
     """One whole step of one replica; returns (#targets covered, #agents tracking as recorded).
 
-    `order[i]` holds the other agents sorted by distance from agent i (kept from step to step).
+    `nbr[i]` holds agent i's neighbours, nearest first (kept from step to step: the next search's start).
     """
-    snap_x, snap_y, snap_hs, snap_sx, snap_sy, snap_st, order_d2, nb_x, nb_y, tx0, ty0, ox, oy = work
-    covered = step_targets(agents, targets, p, key, t, nb_x, nb_y, tx0, ty0, ox, oy)
-    tracking = perceive_all(agents, targets, p, t)
-    n_agents = agents.shape[0]
-    for j in range(n_agents):
+    snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed, contact, tx0, ty0, near, heard, heard_d2 = work
+    for j in range(agents.shape[0]):
         snap_x[j] = agents[j].x
         snap_y[j] = agents[j].y
-        snap_hs[j] = agents[j].has_sighting
-        snap_sx[j] = agents[j].sx
-        snap_sy[j] = agents[j].sy
-        snap_st[j] = agents[j].st
-    snap = (snap_x, snap_y, snap_hs, snap_sx, snap_sy, snap_st)
-    for i in range(n_agents):
+    for i in range(agents.shape[0]):  # the table of squared distances (sequential order updates it per agent)
+        for j in range(agents.shape[0]):
+            dist2[i, j] = squared_distance(snap_x, snap_y, i, j)
+    covered = step_targets(targets, snap_x, snap_y, p, key, t, contact, tx0, ty0, near)
+    tracking = perceive_all(agents, targets, p, t)
+    for j in range(agents.shape[0]):
+        snapshot_sighting(j, agents[j], snap_st, snap_sx, snap_sy)
+    if p.symmetric:  # every agent's neighbours first: who has agent i among its k nearest
+        for i in range(agents.shape[0]):
+            nearest_neighbours(i, dist2[i], listed_k(agent_k[i], p), nbr[i], nbr_d2, listed)
+    for i in range(agents.shape[0]):
         a = agents[i]
-        decide_and_move(i, a, agent_k[i], agent_vmax[i], snap, order[i], order_d2, nb_x, nb_y, p, key, t)
+        k = agent_k[i]
+        kr = repulsion_k(k, p)
+        row = nbr[i]
+        if p.symmetric:
+            for q in range(kr):
+                nbr_d2[q] = dist2[i, row[q]]
+            n = symmetric_neighbours(i, dist2[i], row, nbr, agent_k, k, heard, heard_d2, listed)
+            share(a, heard, n, snap_st, snap_sx, snap_sy)
+        else:
+            nearest_neighbours(i, dist2[i], listed_k(k, p), row, nbr_d2, listed)
+            share(a, row, k, snap_st, snap_sx, snap_sy)
+        ax, ay = attraction_velocity(i, a, p, key, t)
+        radius, rx, ry = repulsion_velocity(a, kr, row, nbr_d2, kr, snap_x, snap_y, p)
+        move(a, ax + rx, ay + ry, radius, agent_vmax[i], p)
         if p.sequential:
             snap_x[i] = a.x
             snap_y[i] = a.y
-            snap_hs[i] = a.has_sighting
+            snapshot_sighting(i, a, snap_st, snap_sx, snap_sy)
+            distances_from(i, snap_x, snap_y, dist2)
     return covered, tracking
 
 
 @njit(cache=True)
-def make_work(n_agents, n_targets):
-    n = max(n_agents, 1)
+def make_work(n_agents, n_targets, k_max):
+    """Per-replica scratch of a step.
+
+    The agents' snapshot and squared-distance table, neighbour distances and marks, contacts, targets' starts,
+    the symmetric network's neighbours and their distances.
+    """
     return (
-        np.empty(n), np.empty(n), np.empty(n, np.bool_), np.empty(n), np.empty(n), np.empty(n, np.int64),
-        np.empty(n), np.empty(n), np.empty(n),
-        np.empty(n_targets), np.empty(n_targets), np.empty(n_targets), np.empty(n_targets),
+        np.empty(n_agents), np.empty(n_agents), np.empty(n_agents, np.int64), np.empty(n_agents),
+        np.empty(n_agents), np.empty((n_agents, n_agents)), np.empty(k_max), np.zeros(n_agents, np.bool_),
+        np.empty(n_agents, np.int64), np.empty(n_targets), np.empty(n_targets), np.empty(n_targets, np.int64),
+        np.empty(n_agents, np.int64), np.empty(n_agents),
     )  # fmt: skip
 
 
 @njit(cache=True, parallel=True)
-def advance(agents, targets, order, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered, win_tracking):
+def advance(agents, targets, nbr, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered, win_tracking):
     """Run steps t0+1 .. t0+steps of every replica, adding counts into the window series.
 
     `params` is a one-element PARAMS_DTYPE array (a bare record cannot enter a parallel loop).
     """
     for r in prange(agents.shape[0]):
         p = params[0]
-        work = make_work(agents.shape[1], targets.shape[1])
+        work = make_work(agents.shape[1], targets.shape[1], nbr.shape[2])
         for s in range(steps):
             t = t0 + 1 + s
-            covered, tracking = step_replica(agents[r], targets[r], order[r], agent_k, agent_vmax, p, keys[r], t, work)
+            covered, tracking = step_replica(agents[r], targets[r], nbr[r], agent_k, agent_vmax, p, keys[r], t, work)
             w = (t - 1) // window
             win_covered[r, w] += covered
             win_tracking[r, w] += tracking

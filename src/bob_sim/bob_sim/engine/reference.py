@@ -1,20 +1,20 @@
-"""The plain reference engine: steps one replica by calling the per-agent and per-target models.
+"""The plain reference engine: one replica stepped by the world, one Buoy per agent, one Target per target.
 
-It is the readable statement of MODEL.md's step order and the yardstick the compiled batch engine is
-held equal to; it is far too slow for sweeps.
+It is the readable statement of MODEL.md's step order, with the same pieces the fleet's nodes run
+(bob_sim.world.step.World, bob_agent.buoy.Buoy, bob_target.target.Target), and the yardstick the
+compiled batch engine is held equal to; it is far too slow for sweeps.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from bob_agent import strategy
-from bob_agent.strategy import AgentState
-from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
+from bob_agent.buoy import Buoy
+from bob_interfaces.beacon import BeaconRow
+from bob_interfaces.randomness import run_key
 from bob_sim.scenario import Scenario
-from bob_sim.world.kinematics import agent_bound, move_agent
-from bob_sim.world.placement import agent_start, target_start
-from bob_sim.world.sensing import contacts, detections
+from bob_sim.world.step import World
 from bob_target import policy
-from bob_target.policy import TargetState
+from bob_target.target import Target
 
 
 @dataclass(frozen=True)
@@ -30,61 +30,72 @@ class ReferenceWorld:
 
     def __init__(self, scenario: Scenario, replica: int = 0) -> None:
         self.scenario = scenario
-        self.key = run_key(scenario.run.seed, replica)
+        key = run_key(scenario.run.seed, replica)
+        self.world = World(scenario, key)
+        n, max_age = scenario.agents, scenario.radio.max_age
+        self.buoys = [Buoy(i, scenario.agent_params(i), key, max_age, k_max=n - 1) for i in range(n)]
+        self.bodies = [Target(m, scenario.targets, key, scenario.world.arena) for m in range(scenario.target_count)]
         self.t = 0
-        arena = scenario.world.arena
-        self.params = [scenario.agent_params(i) for i in range(scenario.agents)]
-        self.agents: list[AgentState] = [
-            strategy.initial_state(*agent_start(self.key, i, arena), p) for i, p in enumerate(self.params)
-        ]
-        self.targets: list[TargetState] = [
-            policy.initial_state(*target_start(self.key, m, arena), arena, self.target_draw(m, 0))
-            for m in range(scenario.target_count)
+
+    @property
+    def agents(self) -> list[strategy.AgentState]:
+        """Each agent's state at the world's position (its initial state before the first step)."""
+        return [
+            strategy.initial_state(*p, buoy.params) if buoy.state is None else replace(buoy.state, x=p[0], y=p[1])
+            for buoy, p in zip(self.buoys, self.world.agents, strict=True)
         ]
 
-    def target_draw(self, m: int, t: int):
-        stream = stream_id(StreamKind.TARGET, m)
-        return lambda draw: uniform(self.key, stream, t, draw)
+    @property
+    def targets(self) -> list[policy.TargetState]:
+        """Each target's state at the world's position."""
+        return [
+            body.initial(p) if body.state is None else replace(body.state, x=p[0], y=p[1])
+            for body, p in zip(self.bodies, self.world.targets, strict=True)
+        ]
 
-    def agent_draw(self, i: int, t: int):
-        stream = stream_id(StreamKind.AGENT, i)
-        return lambda: uniform(self.key, stream, t, 0)
+    def set_agent(self, i: int, state: strategy.AgentState) -> None:
+        """Put agent i in `state` (its position is the world's; for tests that arrange a world by hand)."""
+        self.buoys[i].state = state
+        self.world.agents[i] = (state.x, state.y)
+
+    def set_target(self, m: int, state: policy.TargetState) -> None:
+        """Put target m in `state` (its position is the world's)."""
+        self.bodies[m].state = state
+        self.world.targets[m] = (state.x, state.y)
 
     def step(self) -> StepRecord:
         """Advance one step (phases A-D of MODEL.md section 3)."""
         self.t += 1
-        t, sc = self.t, self.scenario
-        rho, arena = sc.world.sensing_radius, sc.world.arena
-        positions = [(a.x, a.y) for a in self.agents]
-        starts = [(o.x, o.y) for o in self.targets]
-        # Phase A: coverage from the agents' start positions, then each target's policy.
-        touching = [[positions[i] for i in contacts(p, positions, rho)] for p in starts]
-        covered = [bool(c) for c in touching]
-        self.targets = [
-            policy.step(o, touching[m], starts[:m] + starts[m + 1 :], sc.targets, arena, self.target_draw(m, t))
-            for m, o in enumerate(self.targets)
-        ]
-        # Phase B: record modes, perceive the targets' new positions, expire memory.
-        tracking = [a.tracking for a in self.agents]
-        seen = [(o.x, o.y) for o in self.targets]
-        self.agents = [
-            strategy.perceive(a, detections(positions[i], seen, rho), t, self.params[i])
-            for i, a in enumerate(self.agents)
-        ]
-        # Phases C and D.
-        if sc.engine.update_order == "synchronous":
-            beacons = [strategy.beacon_of(i, a) for i, a in enumerate(self.agents)]
-            self.agents = [self.decide_and_move(i, beacons, t) for i in range(len(self.agents))]
-        else:
-            for i in range(len(self.agents)):
-                beacons = [strategy.beacon_of(j, a) for j, a in enumerate(self.agents)]
-                self.agents[i] = self.decide_and_move(i, beacons, t)
+        t, world = self.t, self.world
+        # Phase A: coverage from the agents' start positions; each target's policy; targets move.
+        covered = world.coverage()
+        for m, seen in enumerate(world.target_inputs()):
+            state = self.bodies[m].step(t, seen.pose, seen.contacts, seen.others)
+            world.target_commands[m] = (state.vx, state.vy)
+        world.move_targets()
+        # Phase B: each agent records its mode, perceives the targets' new positions, expires memory.
+        beacons = {
+            i: self.buoys[i].perceive(t, *seen.pose, seen.detections) for i, seen in world.agent_inputs(t).items()
+        }
+        tracking = [row.tracking for row in beacons.values()]
+        # Phases C and D: hear the beacons, decide, move.
+        if self.scenario.engine.update_order == "synchronous":
+            for i, rows in world.deliver(t, beacons).items():
+                self.decide(i, rows)
+            world.move_agents()
+        else:  # agents in index order, each hearing the earlier ones' new positions and dropped sightings
+            for i in range(len(self.buoys)):
+                self.decide(i, [self.beacon_now(j, t) for j in range(len(self.buoys)) if j != i])
+                world.move_agent(i)
         return StepRecord(covered, tracking)
 
-    def decide_and_move(self, i: int, beacons: list[strategy.Beacon], t: int) -> AgentState:
-        params, agent = self.params[i], self.agents[i]
-        others = beacons[:i] + beacons[i + 1 :]
-        neighbours = strategy.nearest_neighbours(agent, others, params.k)
-        decided = strategy.decide(agent, neighbours, params, self.agent_draw(i, t))
-        world = self.scenario.world
-        return move_agent(decided, agent_bound(world.arena, world.wall_margin))
+    def decide(self, i: int, rows: list[BeaconRow]) -> None:
+        self.buoys[i].hear(rows)
+        state = self.buoys[i].decide()
+        self.world.agent_commands[i] = (state.vx, state.vy)
+
+    def beacon_now(self, j: int, t: int) -> BeaconRow:
+        """Agent j's beacon as it stands at this moment of a sequential step: where the world has it, and
+        its own sighting (dropped if it has just adopted a newer one)."""
+        x, y = self.world.agents[j]
+        return BeaconRow(j, t, x, y, self.buoys[j].state.sighting, False)

@@ -1,22 +1,36 @@
-"""REPORT.md: a header (mode, seed, code version, the regenerating command), one section per experiment,
-and the full-fidelity cost extrapolated from the measured run times.
+"""The reproduction report: a header (mode, seed, code version, the regenerating command, the methods), one
+section per figure, and the full-fidelity cost extrapolated from the measured run times.
 
-Sections are delimited by HTML comments, so regenerating one figure replaces its section and keeps the
-others. Each section carries its own mode, steps and replicas, and a machine-readable cost line.
+The full and the quick report live side by side in one directory: REPORT.md with figures/ (full mode) and
+REPORT-quick.md with figures-quick/ (quick mode). Sections are delimited by HTML comments, so regenerating
+one figure replaces its section and keeps the others. Each section carries its own mode, steps and
+replicas, and a machine-readable cost line.
 """
 
 import json
+import os
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from bob_sim.experiments.claims import Findings
-from bob_sim.experiments.figures import EXPERIMENTS, Experiment, Settings
+from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings
+from bob_sim.experiments.figure import FRESH_FIRST, Figure
+from bob_sim.experiments.statistics import DRAWS, LEVEL
 
-REPORT = "REPORT.md"
 BENCH = "full-cost.json"  # written by scripts/bench_reproduce.py into the report directory
 SECTION = re.compile(r"<!-- section: (?P<name>[\w-]+) -->\n(?P<body>.*?)(?=<!-- section: |<!-- end -->)", re.S)
 COST = re.compile(r"<!-- cost: (?P<json>\{.*?\}) -->")
+
+
+def report_name(mode: str) -> str:
+    """The report's file name in its directory: REPORT.md (full) or REPORT-quick.md."""
+    return "REPORT.md" if mode == "full" else f"REPORT-{mode}.md"
+
+
+def figures_name(mode: str) -> str:
+    """The directory of the report's PNG and CSV files: figures (full) or figures-quick."""
+    return "figures" if mode == "full" else f"figures-{mode}"
 
 
 @dataclass(frozen=True)
@@ -35,73 +49,100 @@ class RunInfo:
 
 @dataclass(frozen=True)
 class Timing:
-    """How long an experiment took: wall seconds, and core-seconds of simulation over its runs."""
+    """How long a figure took: wall seconds, and core-seconds of simulation over its runs (grid and fresh)."""
 
     wall_s: float
     core_s: float
     runs: int
     steps: int
     workers: int
+    clock: str = "CPU"  # what core_s sums: each run's CPU time, or its wall time (inflated by other load)
+    loads: tuple[float, ...] = ()  # the 1-minute load average at the start and end of each invocation that ran runs
+    versions: tuple[str, ...] = ()  # the code versions of the rows
 
 
-def grid_text(settings: Settings, keys: tuple[str, ...]) -> str:
-    values = {k: sorted({p[k] for p in settings.points}) for k in keys}
+def grid_text(figure: Figure, quick: bool) -> str:
+    points = figure.settings(quick).grid
+    values = {
+        key: sorted({p[i] for p in points}, key=lambda v: (v is None, v or 0)) for i, key in enumerate(figure.keys)
+    }
     return "; ".join(f"{k} in {_list(v)}" for k, v in values.items())
+
+
+def _none_last(value: object) -> tuple:
+    return (value is None, value or 0)
 
 
 def _list(values: list) -> str:
     if len(values) > 8 and all(isinstance(v, int) for v in values) and values == list(range(values[0], values[-1] + 1)):
         return f"{values[0]}..{values[-1]}"
-    return "{" + ", ".join(str(v) for v in values) + "}"
+    return "{" + ", ".join("none" if v is None else str(v) for v in values) + "}"
 
 
-def full_core_seconds(experiment: Experiment, timing: Timing) -> float:
-    """Core-seconds the full settings would take at this run's measured cost per step."""
+def section(figure: Figure, mode: str, found: Findings, timing: Timing, seed: int, held_out: int) -> str:
+    """The figure's section of the report."""
+    settings = figure.settings(mode == "quick")
+    pictures = figures_name(mode)
+    fixed = ", ".join(f"{k} = {v}" for k, v in figure.fixed.items())
     per_step = timing.core_s / (timing.runs * timing.steps)
-    full = experiment.full
-    return per_step * len(full.points) * full.replicas * full.steps
-
-
-def section(experiment: Experiment, mode: str, found: Findings, timing: Timing, seed: int) -> str:
-    settings = experiment.settings(mode == "quick")
-    fixed = ", ".join(f"{k} = {v}" for k, v in experiment.overrides.items())
-    cost = {
-        "full_core_s": full_core_seconds(experiment, timing),
-        "core_s": timing.core_s,
-        "wall_s": timing.wall_s,
-        "runs": timing.runs,
-        "steps": timing.steps,
-        "workers": timing.workers,
-    }
+    grid_runs, fresh_runs = figure.runs(quick=False)
+    runs = grid_runs + fresh_runs
+    cost = {"full_core_s": per_step * runs * figure.full.steps, "full_runs": runs, "core_s": timing.core_s,
+            "wall_s": timing.wall_s, "runs": timing.runs, "steps": timing.steps, "workers": timing.workers,
+            "clock": timing.clock}  # fmt: skip
+    fresh = (
+        f" The {held_out} held-out cells (the optima chosen on those replicas, and any named cell) ran again on "
+        f"{settings.fresh} fresh replicas ({FRESH_FIRST}..{FRESH_FIRST + settings.fresh - 1}), on which they are "
+        "valued."
+        if held_out
+        else ""
+    )
     lines = [
-        f"## {experiment.name}: {experiment.title}",
+        f"## {figure.name}: {figure.title}",
         "",
-        f"Mode **{mode}**: {len(settings.points)} points x {settings.replicas} replicas, {settings.steps:,} steps per "
-        f"run, seed {seed}, scenario `{experiment.scenario}` with {fixed or 'no changes'}. "
-        f"Grid: {grid_text(settings, experiment.keys)}.",
+        f"Mode **{mode}**: {len(settings.grid)} points x {settings.replicas} replicas "
+        f"(0..{settings.replicas - 1}), {settings.steps:,} steps per run, seed {seed}, scenario "
+        f"`{figure.scenario}` with {fixed or 'no changes'}. Grid: {grid_text(figure, mode == 'quick')}.{fresh}",
         "",
-        f"![{experiment.name}](figures/{experiment.name}.png)",
+        f"![{figure.name}]({pictures}/{figure.name}.png)",
         "",
-        f"Points (mean ± standard error over replicas): [figures/{experiment.name}.csv](figures/{experiment.name}.csv)",
+        f"Points (mean, standard error and {LEVEL:.0%} interval over replicas; grid and fresh): "
+        f"[{pictures}/{figure.name}.csv]({pictures}/{figure.name}.csv)",
         "",
         *found.table,
         "",
-        "| claim of the paper | reproduction | numbers |",
+        "| claim of the paper | verdict | numbers |",
         "|---|---|---|",
         *(f"| {c.text} | **{c.verdict}** | {c.numbers} |" for c in found.claims),
         "",
         f"Measured: {timing.wall_s:.0f} s wall (summed over resumed invocations) on {timing.workers} workers, "
-        f"{timing.core_s:.0f} core-s of simulation "
-        f"over {timing.runs} runs ({1e6 * timing.core_s / (timing.runs * timing.steps):.1f} µs per step). "
-        f"The full settings ({len(experiment.full.points)} points x {experiment.full.replicas} replicas x "
-        f"{experiment.full.steps:,} steps) would take about {cost['full_core_s'] / 3600:.1f} core-hours.",
+        f"{timing.core_s:.0f} core-s of simulation over {timing.runs} runs ({1e6 * per_step:.1f} µs per step, "
+        f"{timing.clock} time of the runs{_inflated(timing.clock)}). "
+        f"The full settings ({len(figure.full.grid)} points x {figure.full.replicas} replicas, at most "
+        f"{fresh_runs // figure.full.fresh} cells x {figure.full.fresh} fresh replicas: {runs:,} runs of "
+        f"{figure.full.steps:,} steps) would take about {cost['full_core_s'] / 3600:.1f} core-hours."
+        + (
+            f" Load average on the machine at the start and end of the invocations that ran it: {min(timing.loads):.1f}"
+            f" to {max(timing.loads):.1f} on {os.cpu_count()} cores."
+            if timing.loads
+            else ""
+        )
+        + f" Rows from code version {', '.join(timing.versions)}.",
         f"<!-- cost: {json.dumps(cost)} -->",
         "",
     ]
     return "\n".join(lines)
 
 
+def _inflated(clock: str) -> str:
+    return "" if clock == "CPU" else ": other load on the machine inflates it, and the extrapolation with it"
+
+
 def header(info: RunInfo) -> str:
+    other = "REPORT-quick.md (quick mode)" if info.mode == "full" else "REPORT.md (full fidelity)"
+    busy = (
+        "; other work shared the machine, so the measured times are pessimistic" if info.load > info.cores / 2 else ""
+    )
     return "\n".join(
         [
             "# Reproducing Kwa et al., heterogeneous swarms tracking evasive targets",
@@ -109,45 +150,64 @@ def header(info: RunInfo) -> str:
             f"Regenerate this report with: `{info.command}`",
             "",
             f"- Mode of the last invocation: **{info.mode}** (each section states its own steps and replicas; "
-            "the paper runs 400,000 steps per point)",
+            f"the paper runs 400,000 steps per point). The other mode's report is {other}.",
             f"- Seed: {info.seed} (replica r of every point uses the run key of (seed, r))",
             f"- Code version: {info.version}",
             f"- Generated: {info.generated} on {info.workers}",
-            f"- Load average when started: {info.load:.1f} on {info.cores} cores"
-            + (
-                "; other work shared the machine, so the measured times are pessimistic"
-                if info.load > info.cores / 2
-                else ""
-            ),
-            "- Verdicts: a difference counts when it exceeds two combined standard errors; a trend is a Spearman rank "
-            "correlation >= 0.8; a density boundary agrees within a factor of 2. With few replicas and short runs "
-            "(quick mode) optima are noisy: the tables give every grid value within noise of each optimum.",
+            f"- Load average when started: {info.load:.1f} on {info.cores} cores{busy}",
+            "",
+            METHODS,
             "",
         ]
     )
 
 
-def cost_section(sections: dict[str, str], bench: dict | None) -> str:
-    costs = {n: json.loads(m["json"]) for n, body in sections.items() if (m := COST.search(body))}
+METHODS = f"""### How the verdicts are reached
+
+- **Intervals.** Each replica's Xi or Theta is the time average of one independent run. A point's mean has a
+  Student-t {LEVEL:.0%} interval over its replicas (n - 1 degrees of freedom); a difference or other linear
+  combination of points has Welch-Satterthwaite degrees of freedom. Where an optimum or a phase boundary lies,
+  and Theta at the optimum (which moves with it), get percentile intervals from a parametric bootstrap over
+  replicas: {DRAWS:,} redraws of every point's mean as mean + SE * t(n - 1), each redraw with its own optimum.
+  (Resampling 3 replicas with replacement would make a {LEVEL:.0%} interval the range of the three values, which
+  holds the mean only 75% of the time.)
+- **Choosing and valuing.** Every optimum (k*, the best t_mem, the best split-k cells) is chosen on the grid's
+  replicas and valued on fresh replicas numbered from {FRESH_FIRST}, whose random keys no grid run uses. The
+  best of many noisy cells is biased upward; the tables give both values, so the bias can be seen.
+- **Verdicts.** A claim is a set of tests "quantity > 0". **Supported**: every test's {LEVEL:.0%} interval lies
+  above 0 (an intersection-union test: the claim errs at most {1 - LEVEL:.0%} of the time). **Not supported**:
+  some test's interval at the family level 1 - {1 - LEVEL:.2f}/m (Bonferroni over the claim's m tests) lies
+  below 0, or inside the band of negligible differences (±{NEGLIGIBLE:g} in Xi or Theta). **Undecided**:
+  neither; more replicas or longer runs would decide. A claim that two values are the same, or that one
+  matches another, states its tolerance (±{SAME:g} for Xi or Theta) and is tested by two one-sided tests."""
+
+
+def cost_section(costs: dict[str, dict], bench: dict | None) -> str:
     total = sum(c["full_core_s"] for c in costs.values())
+    runs = sum(c["full_runs"] for c in costs.values())
+
+    def hours(core_s: float) -> Iterable[str]:
+        return (f"{core_s / 3600:.1f}", *(f"{core_s / 3600 / w:.2f}" for w in (2, 8, 32)))
+
     lines = [
         "## Full-fidelity cost",
         "",
-        "Extrapolated from the per-step cost measured in the runs above (one run is one task; tasks are "
-        "independent, so wall time is core time divided by the number of Dask workers, as long as there are "
-        "more tasks than workers):",
+        "Extrapolated from the per-step cost measured in the runs above, by each run's CPU time or, where the "
+        "rows do not record it, by its wall time, which other load on the machine inflates (one run is one "
+        "task; tasks are independent, so wall time is core time divided by the number of Dask workers, as long "
+        "as there are more tasks than workers):",
         "",
-        "| experiment | full-settings core-hours | wall hours, 2 workers | 8 workers | 32 workers (a core each) |",
-        "|---|---|---|---|---|",
+        "| figure | full runs, at most | core-hours | wall h, 2 workers | 8 workers | 32 workers | timed by |",
+        "|---|---|---|---|---|---|---|",
         *(
-            f"| {n} | {c['full_core_s'] / 3600:.1f} | {c['full_core_s'] / 7200:.1f} | {c['full_core_s'] / 28800:.2f} "
-            f"| {c['full_core_s'] / 115200:.2f} |"
+            f"| {n} | {c['full_runs']:,} | " + " | ".join(hours(c["full_core_s"])) + f" | {c.get('clock', 'wall')} |"
             for n, c in costs.items()
         ),
-        f"| **all** | {total / 3600:.1f} | {total / 7200:.1f} | {total / 28800:.2f} | {total / 115200:.2f} |",
+        f"| **all** | {runs:,} | " + " | ".join(hours(total)) + " | |",
         "",
         f"The sections above took {sum(c['wall_s'] for c in costs.values()) / 60:.1f} min of wall time in all "
-        f"({sum(c['core_s'] for c in costs.values()) / 60:.1f} core-min of simulation).",
+        f"({sum(c['core_s'] for c in costs.values()) / 60:.1f} core-min of simulation over "
+        f"{sum(c['runs'] for c in costs.values()):,} runs).",
         "",
     ]
     if bench:
@@ -160,16 +220,18 @@ def cost_section(sections: dict[str, str], bench: dict | None) -> str:
     return "\n".join(lines)
 
 
-def write_report(directory: Path, info: RunInfo, new_sections: dict[str, str]) -> Path:
-    """Merge `new_sections` into the report in `directory` (keeping other experiments' sections)."""
-    path = directory / REPORT
+def write_report(directory: Path, info: RunInfo, order: list[str], new_sections: dict[str, str]) -> Path:
+    """Merge `new_sections` into the mode's report in `directory` (keeping other figures' sections, in `order`)."""
+    path = directory / report_name(info.mode)
     sections = {}
     if path.exists():
         sections = {m["name"]: m["body"] for m in SECTION.finditer(path.read_text())}
     sections.update(new_sections)
-    ordered = {e.name: sections[e.name] for e in EXPERIMENTS if e.name in sections}
+    ordered = {name: sections[name] for name in order if name in sections}
+    costs = {n: json.loads(m["json"]) for n, body in ordered.items() if (m := COST.search(body))}
     bench_path = directory / BENCH
     bench = json.loads(bench_path.read_text()) if bench_path.exists() else None
     body = "".join(f"<!-- section: {name} -->\n{text}" for name, text in ordered.items())
-    path.write_text(header(info) + body + "<!-- end -->\n\n" + cost_section(ordered, bench))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(header(info) + body + "<!-- end -->\n\n" + cost_section(costs, bench))
     return path

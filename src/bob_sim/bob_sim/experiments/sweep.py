@@ -2,7 +2,10 @@
 
 The same code path serves a LocalCluster on this machine and an existing cluster (`scheduler`
 address). Rows go to `results.jsonl` and `results.csv` as each task completes, so an interrupted
-sweep loses nothing; `resume` re-reads them and runs only what is missing.
+sweep loses nothing; `resume` re-reads them and runs only what is missing. The manifest `sweep.json`
+holds the full configuration of the first grid point; a `compact` sweep leaves the configuration out
+of its rows (each row's is that one with the row's grid values) and writes JSON lines only, small
+enough to commit.
 """
 
 import csv
@@ -41,7 +44,7 @@ def run_task(task: Task) -> dict:
 
     numba.set_num_threads(1)  # one task per worker thread; replicas parallelise across tasks
     scenario = scenario_from_dict(task.config)
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     sim = BatchSimulation(scenario, replicas=1, first_replica=task.replica)
     sim.advance(scenario.run.steps)
     return {
@@ -53,25 +56,29 @@ def run_task(task: Task) -> dict:
         "xi": sim.xi_per_replica()[0],
         "theta": sim.theta_per_replica()[0],
         "elapsed_s": time.perf_counter() - started,
+        "cpu_s": time.process_time() - cpu,  # the worker's CPU: unlike elapsed_s, not inflated by other load
         "version": code_version(),
         "config": scenario.to_dict(),
     }
 
 
-def plan(scenario: str, overrides: dict[str, object], grid: list[dict[str, object]], replicas: int) -> list[Task]:
-    """Every task of the sweep, each with its validated full configuration."""
+def plan(
+    scenario: str, overrides: dict[str, object], grid: list[dict[str, object]], replicas: int, first_replica: int = 0
+) -> list[Task]:
+    """Every task of the sweep (replicas first_replica ..), each with its validated full configuration."""
     base = apply_overrides(read_config(scenario), overrides)
     tasks = []
     for index, values in enumerate(grid):
         config = scenario_from_dict(apply_overrides(base, values)).to_dict()  # validates the point
-        tasks.extend(Task(index, values, r, config) for r in range(replicas))
+        tasks.extend(Task(index, values, r, config) for r in range(first_replica, first_replica + replicas))
     return tasks
 
 
 class RowStore:
     """The results table on disk: JSON lines (the record) and CSV (the same rows, config as JSON)."""
 
-    def __init__(self, out: Path, columns: list[str]) -> None:
+    def __init__(self, out: Path, columns: list[str] | None) -> None:
+        """`columns` of the CSV file, or None for JSON lines only."""
         self.out, self.columns = out, columns
         self.jsonl, self.csv = out / ROWS_JSONL, out / ROWS_CSV
 
@@ -89,6 +96,8 @@ class RowStore:
     def rewrite(self, rows: list[dict]) -> None:
         """Start both files afresh with `rows` (after a resume, to drop partial lines)."""
         self.jsonl.write_text("".join(json.dumps(r) + "\n" for r in rows))
+        if self.columns is None:
+            return
         with self.csv.open("w", newline="") as handle:
             writer = csv.DictWriter(handle, self.columns)
             writer.writeheader()
@@ -100,6 +109,8 @@ class RowStore:
             handle.write(json.dumps(row) + "\n")
             handle.flush()
             os.fsync(handle.fileno())
+        if self.columns is None:
+            return
         with self.csv.open("a", newline="") as handle:
             csv.DictWriter(handle, self.columns).writerow(self._flat(row))
 
@@ -117,14 +128,18 @@ def run_sweep(
     workers: int | None = None,
     resume: bool = False,
     progress: Callable[[int, int], None] | None = None,
+    first_replica: int = 0,
+    compact: bool = False,
 ) -> list[dict]:
     """Run (or complete) a sweep; every row of the finished table, in (point, replica) order."""
-    tasks = plan(scenario, overrides, grid, replicas)
+    tasks = plan(scenario, overrides, grid, replicas, first_replica)
     keys = list(grid[0]) if grid else []
-    manifest = {"scenario": scenario, "overrides": overrides, "grid": grid, "replicas": replicas}
+    manifest = {"scenario": scenario, "overrides": overrides, "grid": grid, "replicas": replicas,
+                "first_replica": first_replica}  # fmt: skip
     out.mkdir(parents=True, exist_ok=True)
-    store = RowStore(out, ["point", *keys, "replica", "seed", "steps", "xi", "theta", "elapsed_s", "version", "config"])
-    _check_manifest(out / MANIFEST, manifest, resume)
+    columns = ["point", *keys, "replica", "seed", "steps", "xi", "theta", "elapsed_s", "cpu_s", "version", "config"]
+    store = RowStore(out, None if compact else columns)
+    _check_manifest(out / MANIFEST, manifest, tasks[0].config if tasks else None, resume)
     rows = store.load() if resume else []
     store.rewrite(rows)
     done = {(r["point"], r["replica"]) for r in rows}
@@ -138,6 +153,8 @@ def run_sweep(
             futures = client.map(run_task, todo, pure=False)
             for future in as_completed(futures):
                 row = future.result()
+                if compact:
+                    del row["config"]
                 store.append(row)
                 rows.append(row)
                 if progress:
@@ -145,11 +162,11 @@ def run_sweep(
     return sorted(rows, key=lambda r: (r["point"], r["replica"]))
 
 
-def _check_manifest(path: Path, manifest: dict, resume: bool) -> None:
-    record = {**manifest, "version": code_version()}
+def _check_manifest(path: Path, manifest: dict, config: dict | None, resume: bool) -> None:
+    record = {**manifest, "config": config, "version": code_version()}
     if resume and path.exists():
         previous = json.loads(path.read_text())
-        for key in ("scenario", "overrides", "grid", "replicas"):
+        for key in manifest:
             if previous.get(key) != json.loads(json.dumps(manifest[key])):
                 raise ParameterError("--resume", str(path.parent), f"the same sweep as before ({key} differs)")
     elif not resume and (path.parent / ROWS_JSONL).exists() and (path.parent / ROWS_JSONL).stat().st_size:

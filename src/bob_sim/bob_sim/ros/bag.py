@@ -1,11 +1,14 @@
-"""A rosbag2 bag (format version 9, sqlite3 storage) written from serialized messages, with rosbags.
+"""A rosbag2 bag (format version 9, sqlite3 or MCAP storage) written from serialized messages, with rosbags.
 
 The bag opens with `ros2 bag info/play` on Jazzy, Foxglove and rosbags' Reader. Messages go in as
 received (CDR bytes, no deserialisation). Writes are committed every `commit()`, so a process killed
 outright loses only what came after the last commit; `close()` also writes metadata.yaml, which a
-SIGKILL leaves missing (the committed messages stay readable: rosbags opens `<bag>/bag.db3` directly,
-and `ros2 bag reindex <bag>` rebuilds metadata.yaml). Beside the bag, bob.json holds the run's seed,
-config, code version and topics, written at open and completed at close.
+SIGKILL leaves missing. With sqlite3 the committed messages stay readable (rosbags opens
+`<bag>/bag.db3` directly, and `ros2 bag reindex <bag>` rebuilds metadata.yaml). With MCAP a commit
+closes the pending chunk and flushes it to the file, so the chunks are on disk, but the file lacks its
+summary and footer until `close()`: a streaming MCAP reader reads it, an indexed one needs it
+recovered first (`mcap recover`). Beside the bag, bob.json holds the run's seed, config, code version
+and topics, written at open and completed at close.
 """
 
 import json
@@ -14,10 +17,14 @@ from pathlib import Path
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile
 from rosbags.interfaces import Connection, Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
-from rosbags.rosbag2 import Writer
+from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
+from bob_sim.ros import fleet_options
+
 VERSION = 9  # the metadata format Jazzy writes
+STORAGES = {name: StoragePlugin[name.upper()] for name in fleet_options.STORAGES}
+EXTENSIONS = {"sqlite3": "db3", "mcap": "mcap"}
 METADATA = "bob.json"
 
 
@@ -52,12 +59,16 @@ def qos_fields(profile: QoSProfile) -> dict[str, object]:
 class BagWriter:
     """One bag directory: a connection per topic (type and offered QoS), raw writes, commits, close."""
 
-    def __init__(self, path: Path, topics: dict[str, tuple[str, QoSProfile]], run: dict[str, object]) -> None:
-        """Create the bag at `path` (which must not exist); `run` (seed, config, version, ...) goes into
-        bob.json and the seed, config and version into the bag's own metadata (custom_data)."""
+    def __init__(
+        self, path: Path, topics: dict[str, tuple[str, QoSProfile]], run: dict[str, object], storage: str = "sqlite3"
+    ) -> None:
+        """Create the bag at `path` (which must not exist) with `storage` (a key of STORAGES); `run` (seed,
+        config, version, ...) goes into bob.json and the seed, config and version into the bag's own
+        metadata (custom_data)."""
         self.path = path
         self.closed = False
-        self.writer = Writer(path, version=VERSION)
+        self.storage = storage
+        self.writer = Writer(path, version=VERSION, storage_plugin=STORAGES[storage])
         self.writer.set_custom_data("bob.seed", str(run["seed"]))
         self.writer.set_custom_data("bob.version", str(run["version"]))
         self.writer.set_custom_data("bob.config", json.dumps(run["config"], sort_keys=True))
@@ -71,7 +82,7 @@ class BagWriter:
         self.info: dict[str, object] = {
             **run,
             "bag": str(path),
-            "format": f"rosbag2 version {VERSION}, sqlite3 storage ({path.name}.db3), CDR",
+            "format": f"rosbag2 version {VERSION}, {storage} storage ({path.name}.{EXTENSIONS[storage]}), CDR",
             "topics": {name: {"type": t, "qos": qos_fields(q)} for name, (t, q) in topics.items()},
             "closed": False,
         }
@@ -82,9 +93,16 @@ class BagWriter:
             self.writer.write(connection, timestamp_ns, data)
 
     def commit(self) -> None:
-        """Make everything written so far durable (rosbags' sqlite3 writer otherwise commits only at close)."""
-        if not self.closed:
-            self.writer.storage.conn.commit()
+        """Make everything written so far durable (rosbags' writers otherwise keep it until close)."""
+        if self.closed:
+            return
+        storage = self.writer.storage
+        if self.storage == "sqlite3":
+            storage.conn.commit()
+        else:  # MCAP: the pending chunk goes to the file
+            if storage.chunk.bio.tell():
+                storage.close_chunk()
+            storage.bio.flush()
 
     def close(self, summary: dict[str, object]) -> None:
         """Commit, write metadata.yaml, and complete bob.json with `summary` and the message counts."""

@@ -1,14 +1,22 @@
 """`bob-fleet`: spawn the world, metrics, target and agent nodes as processes and run a scenario.
 
-The run gets its own ROS domain id (leased) and shared-memory-only transport; every node runs in its
-own process group, and all are stopped by group on completion, Ctrl-C or SIGTERM. The world reports
-readiness, progress, dead nodes and its summary as JSON lines; so does the metrics node.
+The run gets its own ROS domain id (leased); each process gets a Fast DDS profile in <run>/dds/ (its
+participant id, shared memory only, a segment sized from the fleet). With `--hosts netns` each agent
+process runs on a host of its own, a network namespace (bob_sim.ros.netns), and the world, targets and
+metrics on one more; their profiles are UDP only, discovery by initial peers. Every node runs in its
+own process group, and all are stopped by group on completion, Ctrl-C or SIGTERM; the namespaces are
+deleted then (or, after a SIGKILL, by the next run). The world reports readiness, progress, dead
+nodes and its summary as JSON lines; so does the metrics node.
+
+`--namespace NS` pushes every topic and node of the run under /NS (bob_interfaces.topics): the world,
+metrics, recorder and viewers run in /NS, the buoys in /NS/bob_<i>, the targets in /NS/target_<m>, and
+every process remaps the fleet-wide names (/clock -> /NS/clock, ...). With `--domain-id`, runs in
+distinct namespaces share that domain (bob_sim.ros.domain).
 """
 
 import argparse
 import contextlib
 import json
-import math
 import queue
 import signal
 import subprocess
@@ -17,13 +25,23 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-import yaml
-
-from bob_interfaces import topics
+from bob_interfaces import events, topics
+from bob_interfaces.events import Event
 from bob_interfaces.validation import ParameterError
 from bob_sim.commands.scenario_args import add_scenario_options, scenario_from
+from bob_sim.ros import fleet_options, netns, shm_files
+from bob_sim.ros.dds_profile import (
+    MAX_PARTICIPANTS,
+    segment_bytes,
+    with_profile,
+    write_profile,
+    write_udp_profile,
+)
 from bob_sim.ros.domain import DomainLease, fleet_environment
-from bob_sim.ros.processes import Child, respawn, spawn, stop_all
+from bob_sim.ros.exits import UNHEARD, ExitLog, process_of
+from bob_sim.ros.fleet_files import node_parameters, write_fleet_inputs
+from bob_sim.ros.processes import SPAWN_GAP_S, Child, respawn, spawn, stop_all
+from bob_sim.ros.settings import WorldSettings, check_fleet
 from bob_sim.scenario import Scenario
 from bob_sim.version import code_version
 
@@ -36,6 +54,10 @@ GROUP_SIZE = 10
 RECORDER_DRAIN_S = 10.0  # how long a completed run waits for the recorder to take the last messages
 
 
+TRANSPORTS = ("profile", "builtin-shm")
+HOSTS = ("single", "netns")
+
+
 class Stop(Exception):
     """Ctrl-C or SIGTERM reached the orchestrator."""
 
@@ -46,61 +68,145 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
     parser.add_argument("--rate", type=float, default=10.0, metavar="HZ", help="realtime: steps per second")
     parser.add_argument("--domain-id", type=int, metavar="ID", help="ROS domain id (default: a free one)")
+    parser.add_argument(
+        "--namespace", default="", metavar="NS",
+        help="run every node and topic under /NS (e.g. fleet_a: /fleet_a/clock, /fleet_a/bob_0/pose); with "
+        "--domain-id, fleets in distinct namespaces share that domain",
+    )  # fmt: skip
     parser.add_argument("--timeout", type=float, default=5.0, metavar="S", help="silence before a node is dead")
+    parser.add_argument(
+        "--startup-timeout", type=float, default=120.0, metavar="S", help="time for every node to be ready (s)"
+    )
     parser.add_argument(
         "--agents-per-process", type=int, default=0, metavar="M",
         help=f"agent nodes per process (default: 1 up to {SOLO_UP_TO} buoys, else {GROUP_SIZE})",
     )  # fmt: skip
-    parser.add_argument("--link-loss", type=float, default=0.0, metavar="P", help="beacon loss probability")
-    parser.add_argument("--link-delay", type=int, default=0, metavar="D", help="beacon delay: up to D steps")
     parser.add_argument("--restart", action="store_true", help="restart agent processes that die (empty memory)")
     parser.add_argument(
         "--max-restarts", type=int, default=3, metavar="R", help="restarts per agent process (default: 3)"
     )
+    parser.add_argument(
+        "--transport", choices=TRANSPORTS, default="profile",
+        help="profile (default): a Fast DDS profile per process (participant id, SHM segment sized from the "
+        "fleet); builtin-shm: FASTDDS_BUILTIN_TRANSPORTS=SHM (default 512 KiB segment, probed ids), to compare",
+    )  # fmt: skip
+    parser.add_argument(
+        "--hosts", choices=HOSTS, default="single",
+        help="single (default): every process on this host, over shared memory; netns: a rehearsal of buoys "
+        "at sea, each agent process on a host of its own (a network namespace; needs root), the world, "
+        "targets and metrics on one more, UDP only with discovery by initial peers",
+    )  # fmt: skip
+    parser.add_argument(
+        "--spawn-gap", type=float, default=SPAWN_GAP_S, metavar="S",
+        help=f"seconds between two process starts (default: {SPAWN_GAP_S})",
+    )  # fmt: skip
+    parser.add_argument(
+        "--tolerate-lost", action="store_true",
+        help="accept a run in which nodes were lost while their processes were alive (default: exit 1)",
+    )  # fmt: skip
     parser.add_argument("--record-trajectory", action="store_true", help="save every step's positions")
     parser.add_argument("--record", action="store_true", help="record the run as a rosbag2 bag in <run>/bag")
     parser.add_argument("--out", type=Path, metavar="DIR", help="run directory (default: results/fleet-<time>)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    fleet_options.add_options(parser)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
+        args.namespace = topics.fleet_namespace(args.namespace)
         if args.steps is None:
             args.steps = DEFAULT_STEPS
-        scenario = scenario_from(args)
-        if not (args.rate > 0 and math.isfinite(args.rate)):
-            raise ParameterError("--rate", args.rate, "a finite number > 0")
-        if not (args.timeout > 0 and math.isfinite(args.timeout)):
-            raise ParameterError("--timeout", args.timeout, "a finite number > 0")
-        if not 0.0 <= args.link_loss < 1.0:
-            raise ParameterError("--link-loss", args.link_loss, "a probability in [0, 1)")
-        if not 0 <= args.link_delay <= 1000:
-            raise ParameterError("--link-delay", args.link_delay, "an integer number of steps in [0, 1000]")
+        scenario = check_fleet(scenario_from(args))
+        options_checked(args)
+        fleet_options.check_options(args)
+        if not 0.0 <= args.spawn_gap <= 10.0:
+            raise ParameterError("--spawn-gap", args.spawn_gap, "seconds in [0, 10]")
         if args.max_restarts < 0:
             raise ParameterError("--max-restarts", args.max_restarts, "an integer >= 0")
         if args.agents_per_process < 0:
             raise ParameterError("--agents-per-process", args.agents_per_process, "an integer >= 0 (0: automatic)")
+        check_process_count(scenario, args)
+        check_hosts(args)
         if args.record and args.out is not None and (args.out / "bag").exists():
             raise ParameterError("--out", str(args.out), "a run directory without a bag/ (--record never overwrites)")
-        lease = DomainLease(args.domain_id)
+        lease = DomainLease(args.domain_id, args.namespace)
+        participants = lease.participant_ids(len(process_names(scenario, args)), MAX_PARTICIPANTS)
     except ParameterError as error:
         print(f"bob-fleet: error: {error}", file=sys.stderr)
         return 2
     try:
-        return FleetRun(scenario, args, lease.domain_id).run()
+        return FleetRun(scenario, args, lease.domain_id, participants).run()
     finally:
         lease.release()
 
 
+def options_checked(args: argparse.Namespace) -> WorldSettings:
+    """The world's settings from the options, checked by their declared facts (errors name the option)."""
+    try:
+        return WorldSettings(
+            mode=args.mode,
+            rate=args.rate,
+            timeout=args.timeout,
+            startup_timeout=args.startup_timeout,
+            record_trajectory=args.record_trajectory,
+        )
+    except ParameterError as error:
+        raise ParameterError("--" + error.name.replace("_", "-"), error.value, error.allowed) from None
+
+
+def agent_groups(agents: int, per: int) -> list[list[int]]:
+    """The buoy indices of each agent process (`per` of them each; 0: automatic)."""
+    per = per or (1 if agents <= SOLO_UP_TO else GROUP_SIZE)
+    return [list(range(s, min(s + per, agents))) for s in range(0, agents, per)]
+
+
+def group_name(ids: list[int]) -> str:
+    """The process name of an agent group: bob_<i> for one buoy, agents_<first>-<last> for several."""
+    return f"bob_{ids[0]}" if len(ids) == 1 else f"agents_{ids[0]}-{ids[-1]}"
+
+
+def process_names(scenario: Scenario, args: argparse.Namespace) -> list[str]:
+    """The run's processes in spawn order (a process's participant id is its index here)."""
+    viewers = ["view"] * (args.view is not None) + ["markers"] * fleet_options.wants_markers(args)
+    targets = [f"target_{m}" for m in range(scenario.target_count)]
+    agents = [group_name(ids) for ids in agent_groups(scenario.agents, args.agents_per_process)]
+    return ["world", "metrics", *viewers, *targets, *agents] + ["recorder"] * args.record
+
+
+def check_process_count(scenario: Scenario, args: argparse.Namespace) -> None:
+    """ParameterError if the run would have more processes than a domain has participant ids."""
+    count = len(process_names(scenario, args))
+    if count > MAX_PARTICIPANTS:
+        raise ParameterError(
+            "--agents-per-process", args.agents_per_process,
+            f"a grouping that gives at most {MAX_PARTICIPANTS} processes (this run would have {count})",
+        )  # fmt: skip
+
+
+def check_hosts(args: argparse.Namespace) -> None:
+    """ParameterError if --hosts netns cannot run here or with the other options."""
+    if args.hosts != "netns":
+        return
+    netns.check_available()
+    if args.transport != "profile":
+        raise ParameterError("--transport", args.transport, "profile with --hosts netns (UDP between hosts)")
+    if args.view is not None:
+        raise ParameterError("--view", args.view, "not given with --hosts netns (the page would be inside a namespace)")
+
+
 class FleetRun:
-    def __init__(self, scenario: Scenario, args: argparse.Namespace, domain_id: int) -> None:
+    def __init__(
+        self, scenario: Scenario, args: argparse.Namespace, domain_id: int, participants: list[int] | None = None
+    ) -> None:
+        """`participants`: the DDS participant id of each process, in spawn order (default 0, 1, ...)."""
         self.scenario, self.args, self.domain_id = scenario, args, domain_id
+        self.fleet = topics.fleet_namespace(args.namespace)
+        self.settings = options_checked(args)
         stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
         self.dir = (args.out or Path("results") / f"fleet-{stamp}-d{domain_id}").resolve()
-        per = args.agents_per_process or (1 if scenario.agents <= SOLO_UP_TO else GROUP_SIZE)
-        self.groups = [list(range(s, min(s + per, scenario.agents))) for s in range(0, scenario.agents, per)]
+        self.groups = agent_groups(scenario.agents, args.agents_per_process)
         self.events: queue.Queue = queue.Queue()
         self.children: list[Child] = []
         self.world_done: dict | None = None
@@ -108,80 +214,83 @@ class FleetRun:
         self.metrics_progress: dict = {}
         self.world_progress: dict = {}
         self.dead: list[dict] = []
+        self.exit_log = ExitLog()
         self.restarts: list[dict] = []
         self.failure: str | None = None
         self.recorder: Child | None = None
-
-    # ---- files ----
-
-    def write_inputs(self) -> Path:
-        self.dir.mkdir(parents=True, exist_ok=True)
-        (self.dir / "scenario.yaml").write_text(yaml.safe_dump(self.scenario.to_dict(), sort_keys=False))
-        sc, params = self.scenario, {}
-        world = {
-            "scenario_file": str(self.dir / "scenario.yaml"),
-            "mode": self.args.mode,
-            "rate": float(self.args.rate),
-            "timeout": float(self.args.timeout),
-            "out_dir": str(self.dir),
-            "record_trajectory": int(self.args.record_trajectory),
-            "link_loss": float(self.args.link_loss),
-            "link_delay": int(self.args.link_delay),
-            "clock_reader": "recorder" if self.args.record else "",  # step 1 waits for the recorder
-        }
-        params["/world"] = world
-        if self.args.record:
-            bag = {"scenario_file": world["scenario_file"], "bag_dir": str(self.dir / "bag"), "version": code_version()}
-            params["/recorder"] = bag
-        params["/metrics"] = {
-            "targets": sc.target_count,
-            "sensing_radius": sc.world.sensing_radius,
-            "steps": sc.run.steps,
-            "window": sc.run.window,
-            "out_file": str(self.dir / "metrics.json"),
-            "agents": sc.agents,  # whose rejection counts it collects
-        }
-        for m in range(sc.target_count):
-            target = {k: v for k, v in sc.to_dict()["targets"].items() if k != "count"}
-            params[f"{topics.target_namespace(m)}/target"] = {
-                "target_id": m, "seed": sc.run.seed, "arena": sc.world.arena, **target,
-            }  # fmt: skip
-        fleet = {"fleet_size": sc.agents, "arena": sc.world.arena, "use_sim_time": True}  # bad-input bounds, ROS time
-        for i in range(sc.agents):
-            agent = vars(sc.agent_params(i)).copy()
-            params[f"{topics.buoy_namespace(i)}/agent"] = {"buoy_id": i, "seed": sc.run.seed, **agent, **fleet}
-        path = self.dir / "params.yaml"
-        as_ros = {name: {"ros__parameters": values} for name, values in params.items()}
-        path.write_text(yaml.safe_dump(as_ros, sort_keys=False))
-        return path
+        self.view_url: str | None = None
+        names = process_names(scenario, args)
+        self.participant_ids = dict(zip(names, participants or range(len(names)), strict=True))
+        self.gap = args.spawn_gap
+        self.network = netns.HostNetwork(len(self.groups)) if args.hosts == "netns" else None
+        self.host_of = {group_name(ids): f"buoy{k}" for k, ids in enumerate(self.groups, start=1)}
+        self.namespaces_cleaned: list[str] = []
 
     # ---- processes ----
 
+    def env_for(self, name: str, agents: int = 0) -> dict[str, str]:
+        """The environment of process `name`: its own DDS profile, with its participant id."""
+        if self.args.transport == "builtin-shm":
+            return fleet_environment(self.domain_id)
+        participant = self.participant_ids[name]
+        if self.network is not None:
+            peers = [(self.address_of(other), i) for other, i in self.participant_ids.items() if other != name]
+            address = self.address_of(name)
+            profile = write_udp_profile(self.dir / "dds", name, participant, self.domain_id, address, peers)
+            return with_profile(fleet_environment(self.domain_id), profile)
+        segment = segment_bytes(name, self.scenario.agents, self.scenario.target_count, agents)
+        profile = write_profile(self.dir / "dds", name, participant, segment)
+        return with_profile(fleet_environment(self.domain_id), profile)
+
+    def address_of(self, name: str) -> str:
+        """The address of the host process `name` runs on (--hosts netns)."""
+        return self.network.hosts[self.host_of.get(name, netns.SHORE)].address
+
+    def on_host(self, name: str, command: list[str]) -> list[str]:
+        """`command` as run on process `name`'s host (inside its namespace with --hosts netns)."""
+        if self.network is None:
+            return command
+        return self.network.command_on(self.host_of.get(name, netns.SHORE), command)
+
     def start(self, params: Path) -> None:
-        env = fleet_environment(self.domain_id)
-        py, logs = sys.executable, self.dir / "logs"
-        ros = ["--ros-args", "--params-file", str(params)]
-        self.children.append(spawn("world", [py, "-m", "bob_sim.ros.world_node", *ros], env, logs, self.events))
-        self.children.append(spawn("metrics", [py, "-m", "bob_metrics.node", *ros], env, logs, self.events))
+        py, logs, fleet = sys.executable, self.dir / "logs", self.fleet
+        remaps = topics.remap_arguments(fleet)
+        at_root = [*remaps, *(["-r", f"__ns:={fleet}"] if fleet else [])]  # the nodes at the fleet's root
+        ros = ["--ros-args", "--params-file", str(params), *remaps]
+        root = ["--ros-args", "--params-file", str(params), *at_root]
+        world, metrics = [py, "-m", "bob_sim.ros.world_node", *root], [py, "-m", "bob_metrics.node", *root]
+        self.world = spawn("world", self.on_host("world", world), self.env_for("world"), logs, self.events, self.gap)
+        self.metrics = spawn(
+            "metrics", self.on_host("metrics", metrics), self.env_for("metrics"), logs, self.events, self.gap
+        )
+        self.children += [self.world, self.metrics]
+        self.children += fleet_options.spawn_viewers(
+            self.args, self.dir / "scenario.yaml", self.env_for, logs, self.events, self.on_host, at_root
+        )
         for m in range(self.scenario.target_count):
-            ns = ["-r", f"__ns:={topics.target_namespace(m)}"]
-            self.children.append(spawn(f"target_{m}", [py, "-m", "bob_target.node", *ros, *ns], env, logs, None))
+            ns = ["-r", f"__ns:={topics.target_namespace(m, fleet)}"]
+            name = f"target_{m}"
+            command = self.on_host(name, [py, "-m", "bob_target.node", *ros, *ns])
+            self.children.append(spawn(name, command, self.env_for(name), logs, None, self.gap))
         for ids in self.groups:
+            name = group_name(ids)
             if len(ids) == 1:
-                command = [py, "-m", "bob_agent.node", *ros, "-r", f"__ns:={topics.buoy_namespace(ids[0])}"]
-                name = f"bob_{ids[0]}"
+                command = [py, "-m", "bob_agent.node", *ros, "-r", f"__ns:={topics.buoy_namespace(ids[0], fleet)}"]
             else:
-                command = [py, "-m", "bob_sim.ros.agent_host", "--ids", ",".join(map(str, ids)), *ros]
-                name = f"agents_{ids[0]}-{ids[-1]}"
-            child = spawn(name, command, env, logs, None)
+                host = ["--ids", ",".join(map(str, ids))] + ["--namespace", fleet] * bool(fleet)
+                command = [py, "-m", "bob_sim.ros.agent_host", *host, *ros]
+            child = spawn(name, self.on_host(name, command), self.env_for(name, len(ids)), logs, None, self.gap)
             child.ids = ids
             self.children.append(child)
         if self.args.record:
-            self.recorder = spawn("recorder", [py, "-m", "bob_sim.ros.recorder", *ros], env, logs, None)
+            command = self.on_host("recorder", [py, "-m", "bob_sim.ros.recorder", *root])
+            self.recorder = spawn("recorder", command, self.env_for("recorder"), logs, None, self.gap)
             self.children.append(self.recorder)
 
     def run(self) -> int:
-        params = self.write_inputs()
+        recorder = fleet_options.recorder_parameters(self.args)
+        nodes = node_parameters(self.scenario, self.settings, self.dir, self.args.record, recorder, self.fleet)
+        params = write_fleet_inputs(self.scenario, self.dir, nodes)
         previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
 
         def on_signal(signum, _frame):
@@ -191,15 +300,24 @@ class FleetRun:
             signal.signal(sig, on_signal)
         started = time.monotonic()
         interrupted = None
+        self.shm_cleaned = shm_files.clean_stale()  # what SIGKILLed runs left in /dev/shm
+        self.namespaces_cleaned = netns.clean_stale()  # and the namespaces of dead --hosts netns runs
         try:
+            if self.network is not None:
+                self.network.create()
             self.start(params)
             self.monitor()
         except Stop as stop:
             interrupted = str(stop)
+        except netns.HostNetworkError as error:
+            self.failure = f"host network not made: {error}"
         finally:
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
             self.finish_children()
+            shm_files.clean_stale(own=True)
+            if self.network is not None:
+                self.network.remove()
         result = self.result(time.monotonic() - started, interrupted)
         (self.dir / "run.json").write_text(json.dumps(result, indent=2) + "\n")
         if self.args.json:
@@ -211,18 +329,21 @@ class FleetRun:
         return 0 if result["ok"] else 1
 
     def monitor(self) -> None:
-        world = self.children[0]
-        metrics = self.children[1]
+        world, metrics = self.world, self.metrics
         last_line = 0.0
         while True:
+            self.exit_log.note(self.children)
             try:
                 name, line = self.events.get(timeout=0.2)
                 self.handle(name, line)
             except queue.Empty:
                 pass
-            if self.world_done is not None and (
-                self.metrics_done is not None or not metrics.alive() or not self.world_done.get("ok")
-            ):
+            if self.world_done is not None and not self.world_done.get("ok"):
+                if self.failure is None:  # not a failed start-up: the world node itself stopped (an error)
+                    step = self.world_done.get("steps", 0)
+                    self.failure = f"world node stopped at step {step} before the end (see {world.log})"
+                return
+            if self.world_done is not None and (self.metrics_done is not None or not metrics.alive()):
                 return
             if self.world_done is not None and time.monotonic() - self.world_done["_at"] > 15.0:
                 self.failure = "metrics node did not finish after the world"
@@ -256,6 +377,7 @@ class FleetRun:
             attempt = 1 + sum(r["process"] == child.name for r in self.restarts)
             if attempt > self.args.max_restarts:
                 continue
+            self.exit_log.note([child])  # before its replacement hides it
             self.children[index] = respawn(child, attempt)
             step = self.world_progress.get("step", 0)
             self.restarts.append({"process": child.name, "attempt": attempt, "exit_status": child.process.returncode,
@@ -264,42 +386,83 @@ class FleetRun:
                 print(f"bob-fleet: {child.name} exited ({child.process.returncode}); restarted", file=sys.stderr)
 
     def handle(self, source: str, line: str | None) -> None:
-        if not line:
+        """One stdout line of the world or the metrics node (see bob_interfaces.events)."""
+        parsed = events.parse(line) if line else None
+        if parsed is None:
             return
-        try:
-            event = json.loads(line)
-        except json.JSONDecodeError:
-            return
-        kind = event.get("event")
-        if kind == "progress":
+        kind, event = parsed
+        if kind is Event.PROGRESS:
             self.world_progress = event
-        elif kind == "metrics":
+        elif kind is Event.METRICS:
             self.metrics_progress = event
-        elif kind == "dead":
-            self.dead.append({"node": event["node"], "step": event["step"]})
-        elif kind == "ready":
+        elif kind is Event.DEAD:
+            self.exit_log.note(self.children)
+            self.dead.append({"node": event["node"], "step": event["step"], **self.cause_of(event["node"])})
+            if not self.args.json:
+                cause = self.dead[-1]["cause"]
+                print(f"bob-fleet: {event['node']} dead at step {event['step']} ({cause})", file=sys.stderr)
+        elif kind is Event.READY:
+            shm_files.register(child.pid for child in self.children)
             self.announce(event["startup_s"])
-        elif kind == "startup_failed":
+        elif kind is Event.REJOINED:
+            shm_files.register(child.pid for child in self.children)  # a restarted process's files
+            if not self.args.json:
+                print(f"bob-fleet: {event['node']} rejoined at step {event['step']}", file=sys.stderr)
+        elif kind is Event.STARTUP_FAILED:
             missing = event["missing"] or [f"subscribers of {t}" for t in event["unmatched"]]
             self.failure = f"not ready in time: {', '.join(missing[:10])}" + (" ..." if len(missing) > 10 else "")
-        elif kind == "done":
+        elif kind is Event.DONE:
             self.world_done = {**event, "_at": time.monotonic()}
-        elif kind == "metrics_done":
+        elif kind is Event.METRICS_DONE:
             self.metrics_done = event
+        elif kind is Event.VIEW:
+            self.view_url = event["url"]
+            if not self.args.json:
+                print(f"bob-fleet: live view on {self.view_url}", file=sys.stderr)
+
+    def cause_of(self, node: str) -> dict[str, object]:
+        """Why `node`, just declared dead, went silent (see bob_sim.ros.exits)."""
+        return self.exit_log.cause(node, process_of(node, {child.name: child.ids for child in self.children}))
 
     def announce(self, startup_s: float) -> None:
         """Write fleet.json (domain, processes, how to watch) and tell the user the fleet is up."""
-        watch = f"ROS_DOMAIN_ID={self.domain_id} FASTDDS_BUILTIN_TRANSPORTS=SHM ros2 topic echo /bob_0/beacon"
+        beacon = f"{topics.buoy_namespace(0, self.fleet)}/{topics.BEACON}"
+        watch = f"ROS_DOMAIN_ID={self.domain_id} FASTDDS_BUILTIN_TRANSPORTS=SHM ros2 topic echo {beacon}"
+        if self.network is not None:
+            watch = self.watch_across_hosts()
         info = {
             "domain_id": self.domain_id,
+            "namespace": self.fleet,
             "startup_s": startup_s,
             "watch": watch,
-            "processes": {child.name: {"pid": child.pid, "buoys": child.ids} for child in self.children},
+            "processes": {
+                child.name: {"pid": child.pid, "buoys": child.ids}
+                | ({"host": self.host_of.get(child.name, netns.SHORE)} if self.network else {})
+                for child in self.children
+            },
         }
+        if self.network is not None:
+            info["hosts"] = self.network.describe()
         (self.dir / "fleet.json").write_text(json.dumps(info, indent=2) + "\n")
         if not self.args.json:
             print(f"bob-fleet: {len(self.children)} processes ready after {startup_s:.1f} s "
                   f"in {self.dir}; watch with:\n  {watch}", file=sys.stderr)  # fmt: skip
+
+    def watch_across_hosts(self) -> str:
+        """The command to watch a --hosts netns run: from the shore host, with a profile of its own (the
+        participant id after the fleet's, the fleet's processes as initial peers)."""
+        watcher = len(self.participant_ids)
+        if watcher >= MAX_PARTICIPANTS:
+            return f"(no participant id left for a watcher: the run has {watcher} processes)"
+        peers = [(self.address_of(name), i) for name, i in self.participant_ids.items()]
+        profile = write_udp_profile(
+            self.dir / "dds", "watch", watcher, self.domain_id, self.address_of("world"), peers
+        )  # fmt: skip
+        shore = self.network.hosts[netns.SHORE].namespace
+        return (
+            f"ip netns exec {shore} env ROS_DOMAIN_ID={self.domain_id} FASTRTPS_DEFAULT_PROFILES_FILE={profile} "
+            f"ros2 topic echo {topics.buoy_namespace(0, self.fleet)}/{topics.BEACON}"
+        )
 
     def show_progress(self) -> None:
         if self.args.json:
@@ -345,33 +508,56 @@ class FleetRun:
             "seed": self.scenario.run.seed,
             "mode": self.args.mode,
             "steps_per_second": world.get("steps_per_second"),
-            "dead_nodes": world.get("dead_nodes", self.dead),
+            "dead_nodes": self.dead_nodes(world),
             "rejoined_nodes": world.get("rejoined_nodes", []),
             "restarts": self.restarts,
-            "link": {"loss": self.args.link_loss, "delay": self.args.link_delay},
             "rejected": {
                 "world": world.get("rejected", {}),
                 "metrics": metrics.get("rejected", {}),
                 "agents": metrics.get("agents_rejected", {}),
+                "targets": metrics.get("targets_rejected", {}),
             },
             "startup_s": world.get("startup_s"),
             "elapsed_s": elapsed,
             "domain_id": self.domain_id,
+            "namespace": self.fleet,
             "processes": len(self.children),
+            "shm_files_cleaned": len(self.shm_cleaned),
+            "hosts": self.args.hosts,
+            "namespaces_cleaned": self.namespaces_cleaned,
             "agents_per_process": max(len(g) for g in self.groups),
             "failure": self.failure or (f"interrupted by {interrupted}" if interrupted else None),
             "config": self.scenario.to_dict(),
             "version": code_version(),
             "run_dir": str(self.dir),
+            "view_url": self.view_url,
             "series": metrics.get("series"),
         }
+        lost = [d for d in record["dead_nodes"] if d["cause"] == UNHEARD]
+        record["lost_nodes"] = list(dict.fromkeys(d["node"] for d in lost))
+        if lost and record["ok"] and not self.args.tolerate_lost:
+            names = ", ".join(f"{d['node']} @{d['step']}" for d in lost[:10]) + (" ..." if len(lost) > 10 else "")
+            count = len(record["lost_nodes"])
+            record["ok"] = False
+            record["failure"] = (
+                f"{count} node(s) lost while their processes were alive ({names}): the world could not hear "
+                "them (--tolerate-lost accepts such a run)"
+            )
         record["cpu_s"] = self.cpu_summary()
         if self.args.record:
             record["bag"] = self.bag_summary()
-        for key in ("requested_rate", "max_lateness_s", "mean_lateness_s"):
+        for key in ("requested_rate", "max_lateness_s", "mean_lateness_s", "p95_lateness_s", "cost_ms_per_step"):
             if key in world:
                 record[key] = world[key]
         return record
+
+    def dead_nodes(self, world: dict) -> list[dict]:
+        """The world's dead nodes, each with its cause ("exited" with the exit status, or "unheard")."""
+        causes = {(d["node"], d["step"]): d for d in self.dead}
+        return [
+            {**d, **(causes.get((d["node"], d["step"])) or self.cause_of(d["node"]))}
+            for d in world.get("dead_nodes", self.dead)
+        ]
 
     def cpu_summary(self) -> dict:
         """CPU seconds of the world, the metrics node, the targets and the agents (also per agent node)."""
@@ -402,12 +588,23 @@ class FleetRun:
         print(f"  Xi = {xi}   Theta = {theta}")
         if "max_lateness_s" in result:
             print(f"  realtime at {result['requested_rate']} Hz: max lateness {result['max_lateness_s']:.3f} s, "
-                  f"mean {result['mean_lateness_s']:.3f} s")  # fmt: skip
-        if result["dead_nodes"]:
-            print(f"  dead nodes: {', '.join(d['node'] + ' @' + str(d['step']) for d in result['dead_nodes'])}")
-            if any(d["node"].startswith("target_") for d in result["dead_nodes"]):
-                print("  warning: a target node died, so the target stood still from then on: Xi and Theta are "
-                      "not those of the scenario")  # fmt: skip
+                  f"p95 {result['p95_lateness_s']:.3f} s, mean {result['mean_lateness_s']:.3f} s")  # fmt: skip
+        if result.get("cost_ms_per_step"):
+            cost = result["cost_ms_per_step"]
+            agents = 1000 * result["cpu_s"]["agents"] / max(result["steps"], 1)
+            print(
+                f"  per step: world {cost['world']:.2f} ms, link layer {cost['link']:.2f} ms, waiting for the nodes "
+                f"{cost['wait']:.2f} ms (agents' CPU {agents:.2f} ms, start-up included)"
+            )
+        exited = [d for d in result["dead_nodes"] if d["cause"] != UNHEARD]
+        if exited:
+            print(f"  dead nodes (process exited): {', '.join(d['node'] + ' @' + str(d['step']) for d in exited)}")
+        if result["lost_nodes"]:
+            lost = [d for d in result["dead_nodes"] if d["cause"] == UNHEARD]
+            print(f"  LOST nodes (alive but unheard): {', '.join(d['node'] + ' @' + str(d['step']) for d in lost)}")
+        if any(d["node"].startswith("target_") for d in result["dead_nodes"]):
+            print("  warning: a target node died, so the target stood still from then on: Xi and Theta are "
+                  "not those of the scenario")  # fmt: skip
         print(f"  results: {result['run_dir']}/run.json")
         if "bag" in result:
             print(f"  bag: {result['bag']['path']} ({result['bag'].get('messages', 'no')} messages)")

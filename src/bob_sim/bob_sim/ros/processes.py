@@ -10,9 +10,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-# Seconds between two spawns. Fast DDS gives each new participant the first free participant id by
-# probing; processes starting at the same instant raced for one, and about one fleet in five here
-# had a node whose endpoints matched but which received nothing. 0.25 s apart: none in 25 runs.
+# Seconds between two spawns (default). Fast DDS gives a participant without an explicit id the first
+# free one by probing; processes starting at the same instant raced for one, and about one fleet in five
+# here had a node whose endpoints matched but which received nothing. 0.25 s apart: none in 25 runs.
+# bob-fleet now gives every process its participant id (bob_sim.ros.dds_profile); --spawn-gap sets this.
 SPAWN_GAP_S = 0.25
 
 
@@ -43,8 +44,16 @@ class Child:
         return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def spawn(name: str, command: list[str], env: dict[str, str], log_dir: Path, events: queue.Queue | None) -> Child:
-    """Start `command` in a new session (its own process group); stderr (and stdout unless piped) to a log."""
+def spawn(
+    name: str,
+    command: list[str],
+    env: dict[str, str],
+    log_dir: Path,
+    events: queue.Queue | None,
+    gap: float = SPAWN_GAP_S,
+) -> Child:
+    """Start `command` in a new session (its own process group); stderr (and stdout unless piped) to a
+    log; then wait `gap` seconds."""
     log_dir.mkdir(parents=True, exist_ok=True)
     log = log_dir / f"{name}.log"
     log_file = open(log, "w")  # noqa: SIM115 - the child writes to it for its lifetime
@@ -58,7 +67,7 @@ def spawn(name: str, command: list[str], env: dict[str, str], log_dir: Path, eve
         text=True,
     )
     log_file.close()
-    time.sleep(SPAWN_GAP_S)
+    time.sleep(gap)
     child = Child(name, process, log, command, env)
     if events is not None:
         threading.Thread(target=_forward, args=(child, events), daemon=True).start()

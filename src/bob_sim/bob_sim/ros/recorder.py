@@ -7,6 +7,11 @@ messages as received (no deserialisation), so it stays cheap. Each buoy's own po
 /swarm/agents entry and adds half as many messages again, so it is recorded only with the parameter
 `poses`.
 
+Namespaces: it subscribes by relative names, so in a fleet namespace (`bob-fleet --namespace NS`, this
+node in /NS) it records /NS/swarm/agents, /NS/bob_0/beacon and so on. The bag keeps the contract's
+names (/swarm/agents, /bob_0/beacon), so a namespaced recording reads, replays and compares like any
+other; bob.json names the namespace it was recorded in.
+
 Readiness: /clock is subscribed last, once every other recorded topic has a publisher and every
 buoy's beacon and every target's cmd_vel hello (stamped step 0) has arrived, i.e. those writers have
 matched this node. The world waits for this node's /clock subscription (its parameter
@@ -22,7 +27,6 @@ The recorder finishes by itself once the last step is in (the metrics of step `s
 of that step from every buoy alive then), or on SIGINT/SIGTERM; either way the bag is closed.
 """
 
-import json
 import math
 import struct
 import sys
@@ -34,19 +38,22 @@ from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile
 
 from bob_interfaces import messages, spinning, topics
-from bob_interfaces.ros_params import declare, floating, integer, text
+from bob_interfaces.events import Event, emit
+from bob_interfaces.params import Param
+from bob_interfaces.ros_params import declare
 from bob_interfaces.validation import ParameterError
-from bob_sim.ros.bag import BagWriter
+from bob_sim.ros.bag import STORAGES, BagWriter
 from bob_sim.scenario import load_scenario
 from bob_sim.version import code_version
 
 PARAMETERS = {
-    "scenario_file": text("", "resolved scenario YAML (bob-fleet writes it)"),
-    "bag_dir": text("", "the bag directory to create; it must not exist"),
-    "poses": integer(0, "1: also record each buoy's pose topic (the same positions as /swarm/agents)", 0, 1),
-    "seconds_per_step": floating(1.0, "sim time per step", 1e-6, 1e6),
-    "version": text("", "the code version to record (bob-fleet passes its own; default: this process's)"),
-    "commit_every": floating(1.0, "seconds between commits to disk: what a SIGKILL can lose", 0.01, 3600.0),
+    "scenario_file": Param("", "resolved scenario YAML (bob-fleet writes it)"),
+    "bag_dir": Param("", "the bag directory to create; it must not exist"),
+    "poses": Param(0, "1: also record each buoy's pose topic (the same positions as /swarm/agents)", low=0, high=1),
+    "seconds_per_step": Param(1.0, "sim time per step", unit="s", low=1e-6, high=1e6),
+    "version": Param("", "the code version to record (bob-fleet passes its own; default: this process's)"),
+    "commit_every": Param(1.0, "time between commits to disk (what a SIGKILL can lose)", unit="s", low=0.01, high=3600),
+    "storage": Param("sqlite3", "the bag's storage", choices=tuple(STORAGES)),
 }
 FLEET = (topics.SWARM_AGENTS, topics.SWARM_TARGETS, topics.SWARM_MODES, topics.METRICS_XI, topics.METRICS_THETA)
 PER_TARGET = (topics.TARGET_POSE, topics.TARGET_CMD_VEL)  # cmd_vel last: its hello proves the pose matched too
@@ -109,6 +116,7 @@ class RecorderNode(Node):
     def __init__(self) -> None:
         super().__init__("recorder")
         value = declare(self, PARAMETERS)
+        storage = value["storage"]
         for name in ("scenario_file", "bag_dir"):
             if not value[name]:
                 raise ParameterError(name, "", "a path (bob-fleet --record sets it)")
@@ -120,8 +128,10 @@ class RecorderNode(Node):
         self.ns_per_step = messages.StepClock(value["seconds_per_step"]).ns_per_step
         self.topics = recorded_topics(sc.agents, sc.target_count, bool(value["poses"]))
         version = value["version"] or code_version()
-        run = {"seed": sc.run.seed, "config": sc.to_dict(), "version": version, "poses": bool(value["poses"])}
-        self.bag = BagWriter(bag_dir, self.topics, run)
+        namespace = self.get_namespace().rstrip("/")  # the fleet's ("" at the root)
+        run = {"seed": sc.run.seed, "config": sc.to_dict(), "version": version, "poses": bool(value["poses"]),
+               "namespace": namespace}  # fmt: skip
+        self.bag = BagWriter(bag_dir, self.topics, run, storage)
         self.started = time.monotonic()
         self.newest = 0  # the newest step stamp seen (ns)
         self.metric_counts = {topics.METRICS_XI: 0, topics.METRICS_THETA: 0}
@@ -142,7 +152,8 @@ class RecorderNode(Node):
     def _subscribe(self, name: str):
         msgtype, qos = self.topics[name]
         callback = self._callback(name, msgtype)
-        return self.create_subscription(message_class(msgtype), name, callback, reader_qos(qos), raw=True)
+        relative = name.lstrip("/")  # under this node's namespace, the fleet's
+        return self.create_subscription(message_class(msgtype), relative, callback, reader_qos(qos), raw=True)
 
     def _callback(self, name: str, msgtype: str):
         connection = self.bag.connections[name]
@@ -202,7 +213,7 @@ class RecorderNode(Node):
             if matched and self.hellos <= self.heard:
                 self.subs[topics.CLOCK] = self._subscribe(topics.CLOCK)
                 self.ready_at, self.ready_cpu = time.monotonic(), time.process_time()
-                self.emit("recorder_ready", startup_s=self.ready_at - self.started, topics=len(self.topics))
+                emit(Event.RECORDER_READY, startup_s=self.ready_at - self.started, topics=len(self.topics))
         elif not self.finished and self._all_in():
             self.finish()
 
@@ -226,15 +237,11 @@ class RecorderNode(Node):
             "recording_cpu_s": cpu - self.ready_cpu if self.ready_at else 0.0,  # from readiness to the end
         }
         self.bag.close(summary)
-        self.emit("recorder_done", **summary)
+        emit(Event.RECORDER_DONE, **summary)
 
     def destroy_node(self) -> None:
         self.finish()  # before rcl teardown, which has been seen to hang
         super().destroy_node()
-
-    @staticmethod
-    def emit(event: str, **fields: object) -> None:
-        print(json.dumps({"event": event, **fields}), flush=True)
 
 
 def main(args: list[str] | None = None) -> int:

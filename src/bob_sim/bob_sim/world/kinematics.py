@@ -1,8 +1,6 @@
-"""The agents' move (MODEL.md phase D): integrate the commanded velocity, clamp to the walls."""
+"""The agents' and targets' move (MODEL.md phases A and D): integrate the commanded velocity, clamp."""
 
-from dataclasses import replace
-
-from bob_agent.strategy import AgentState
+from bob_interfaces.geometry import Point
 
 
 def agent_bound(arena: float, wall_margin: float) -> float:
@@ -14,6 +12,6 @@ def clamp(value: float, bound: float) -> float:
     return min(max(value, -bound), bound)
 
 
-def move_agent(state: AgentState, bound: float) -> AgentState:
-    """x += v, each coordinate clamped; the stored velocity is kept (inertia into the wall)."""
-    return replace(state, x=clamp(state.x + state.vx, bound), y=clamp(state.y + state.vy, bound))
+def moved(position: Point, velocity: Point, bound: float) -> Point:
+    """x += v, each coordinate clamped to [-bound, bound] (the velocity itself is not changed)."""
+    return clamp(position[0] + velocity[0], bound), clamp(position[1] + velocity[1], bound)

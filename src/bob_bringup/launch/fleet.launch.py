@@ -1,0 +1,122 @@
+"""The BoB fleet on a stock ROS 2 Jazzy install: world, metrics, targets and agents, one process each.
+
+    ros2 launch bob_bringup fleet.launch.py agents:=10 fast:=3 steps:=500 seed:=2
+    ros2 launch bob_bringup fleet.launch.py mode:=realtime rate:=10 markers:=true
+    ros2 launch bob_bringup fleet.launch.py namespace:=fleet_a   # everything under /fleet_a
+
+The scenario and the nodes' parameters are written by bob_sim (the files bob-fleet writes, in
+`out`, default results/fleet-<time>-d<domain>), so a lockstep launch equals `bob-fleet` with the same
+options and seed. The launch ends when the metrics node has recorded the last step (or the world
+stops). The ROS domain is the caller's (bob-fleet picks its own: export ROS_DOMAIN_ID). So is the
+transport, unless `transport:=profile`: then each process gets its own Fast DDS profile as bob-fleet
+gives it (shared memory only, explicit participant ids 0, 1, ... in launch order, the world's
+segment sized from the fleet; in `out`/dds), which wants a domain no other participant uses, and a
+watching `ros2` needs FASTDDS_BUILTIN_TRANSPORTS=SHM.
+"""
+
+from launch import LaunchDescription
+from launch.actions import (
+    DeclareLaunchArgument,
+    EmitEvent,
+    OpaqueFunction,
+    RegisterEventHandler,
+    TimerAction,
+    UnsetEnvironmentVariable,
+)
+from launch.event_handlers import OnProcessExit
+from launch.events import Shutdown
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+# name: (default, description, the bob-fleet option it sets; None: not passed on when empty)
+ARGUMENTS = {
+    "agents": ("10", "number of buoys N", "--agents"),
+    "fast": ("0", "how many of the N are fast BoB-1 buoys", "--fast"),
+    "targets": ("1", "number of targets J", "--targets"),
+    "k": ("", "topological neighbours of a slow buoy (empty: the scenario's)", "--k"),
+    "steps": ("2000", "steps to run", "--steps"),
+    "mode": ("lockstep", "lockstep or realtime", "--mode"),
+    "rate": ("10.0", "realtime: steps per second", "--rate"),
+    "seed": ("0", "run seed", "--seed"),
+    "scenario": ("evasive", "preset name or scenario YAML file", "--scenario"),
+    "arena": ("", "arena side L (empty: the scenario's)", "--arena"),
+    "out": ("", "run directory (empty: results/fleet-<time>-d<domain>)", "--out"),
+    "namespace": ("", "fleet namespace NS: every node and topic under /NS (empty: none)", "--namespace"),
+}
+TRANSPORTS = ("caller", "profile")
+FLAGS = {"record_trajectory": ("false", "save every step's positions to <out>/trajectory.npz", "--record-trajectory")}
+SPAWN_GAP_S = 0.25  # as bob-fleet (bob_sim.ros.processes): simultaneous starts left a node deaf now and then
+
+
+def is_true(name: str, context) -> bool:
+    """Whether launch argument `name` is set to true (true, 1 or yes)."""
+    return LaunchConfiguration(name).perform(context).lower() in ("true", "1", "yes")
+
+
+def fleet_options(context) -> list[str]:
+    options = []
+    for name, (_, _, option) in ARGUMENTS.items():
+        value = LaunchConfiguration(name).perform(context)
+        if value:
+            options += [option, value]
+    for name, (_, _, option) in FLAGS.items():
+        if is_true(name, context):
+            options.append(option)
+    return options
+
+
+def launch_fleet(context):
+    from bob_interfaces import topics
+    from bob_sim.ros.fleet_inputs import launch_profiles, write_fleet_inputs  # the launch file's bob_sim imports
+
+    transport = LaunchConfiguration("transport").perform(context)  # one of TRANSPORTS (the argument's choices)
+    fleet = topics.fleet_namespace(LaunchConfiguration("namespace").perform(context), "namespace")
+    run_dir, params, scenario = write_fleet_inputs(fleet_options(context))
+    # In a fleet namespace: the root nodes in /NS, buoys and targets below it, fleet-wide names remapped.
+    placed = {"parameters": [str(params)], "remappings": topics.fleet_remaps(fleet)}
+    root = {**placed, "namespace": fleet or None}
+    processes = {  # process name -> (package, executable, Node arguments), in launch order
+        "world": ("bob_sim", "bob-world", {**root, "output": "screen"}),
+        "metrics": ("bob_metrics", "bob-metrics", {**root, "output": "screen"}),
+    }
+    for m in range(scenario.target_count):
+        processes[f"target_{m}"] = (
+            "bob_target",
+            "bob-target",
+            {**placed, "namespace": topics.target_namespace(m, fleet)},
+        )
+    for i in range(scenario.agents):
+        processes[f"bob_{i}"] = ("bob_agent", "bob-agent", {**placed, "namespace": topics.buoy_namespace(i, fleet)})
+    repulsion = is_true("markers_repulsion", context)
+    if repulsion or is_true("markers", context):
+        markers = {"scenario_file": str(run_dir / "scenario.yaml"), "repulsion": int(repulsion)}
+        processes["markers"] = ("bob_sim", "bob-markers", {**root, "parameters": [markers]})
+    environments = launch_profiles(run_dir, list(processes), scenario) if transport == "profile" else {}
+    nodes = {
+        name: Node(package=package, executable=executable, additional_env=environments.get(name), **arguments)
+        for name, (package, executable, arguments) in processes.items()
+    }
+    done = [
+        RegisterEventHandler(OnProcessExit(target_action=nodes[name], on_exit=[EmitEvent(event=Shutdown(reason=why))]))
+        for name, why in (("metrics", "the metrics node finished"), ("world", "the world stopped"))
+    ]
+    # With the profile, its transports and not the caller's built-in ones (as bob-fleet's with_profile).
+    before = [UnsetEnvironmentVariable("FASTDDS_BUILTIN_TRANSPORTS")] if environments else []
+    staggered = [TimerAction(period=SPAWN_GAP_S * n, actions=[node]) for n, node in enumerate(nodes.values())]
+    return [*before, *done, *staggered]
+
+
+def generate_launch_description() -> LaunchDescription:
+    declared = [
+        DeclareLaunchArgument(name, default_value=default, description=text)
+        for name, (default, text, _) in {**ARGUMENTS, **FLAGS}.items()
+    ]
+    markers = DeclareLaunchArgument("markers", default_value="false", description="publish /swarm/markers for RViz")
+    repulsion = DeclareLaunchArgument(
+        "markers_repulsion", default_value="false", description="the markers with each buoy's repulsion radius"
+    )
+    transport = DeclareLaunchArgument(
+        "transport", default_value="caller", choices=list(TRANSPORTS),
+        description="caller: the caller's Fast DDS settings; profile: a profile per process, as bob-fleet",
+    )  # fmt: skip
+    return LaunchDescription([*declared, markers, repulsion, transport, OpaqueFunction(function=launch_fleet)])

@@ -1,0 +1,58 @@
+"""bob_bringup's files agree with what they drive: launch arguments are bob-fleet options, fleet.rviz
+subscribes to the markers as they are published. (`ros2 launch` itself: tests/ros/test_bringup.py.)"""
+
+import ast
+from pathlib import Path
+
+import yaml
+
+from bob_interfaces import topics
+from bob_sim.ros import markers, orchestrator
+
+PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def assigned(path: Path, name: str):
+    """The literal value assigned to `name` at the top of a launch file."""
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == name for t in node.targets):
+            return ast.literal_eval(node.value)
+    raise AssertionError(f"{path.name} assigns no {name}")
+
+
+def declared(path: Path) -> set[str]:
+    """The names of the DeclareLaunchArgument calls of a launch file (literal first arguments)."""
+    return {
+        node.args[0].value
+        for node in ast.walk(ast.parse(path.read_text()))
+        if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "DeclareLaunchArgument"
+        and node.args and isinstance(node.args[0], ast.Constant)
+    }  # fmt: skip
+
+
+def test_every_fleet_launch_argument_is_a_bob_fleet_option_and_its_default_is_accepted() -> None:
+    fleet = PACKAGE / "launch" / "fleet.launch.py"
+    arguments, flags = assigned(fleet, "ARGUMENTS"), assigned(fleet, "FLAGS")
+    assert {"agents", "fast", "targets", "k", "steps", "mode", "rate", "seed"} <= set(arguments)
+    argv = [item for default, _, option in arguments.values() if default for item in (option, default)]
+    argv += [option for _, _, option in flags.values()]
+    parsed = vars(orchestrator.build_parser().parse_args(argv))  # exits (fails) on an unknown option
+    assert parsed["agents"] == int(arguments["agents"][0]) and parsed["record_trajectory"]
+    assert parsed["mode"] == arguments["mode"][0] == "lockstep"
+
+
+def test_the_buoy_launch_declares_its_arguments() -> None:
+    assert declared(PACKAGE / "launch" / "buoy.launch.py") == {"namespace", "params_file", "fleet_size", "autostart"}
+
+
+def test_fleet_rviz_shows_the_markers_topic_in_the_map_frame() -> None:
+    config = yaml.safe_load((PACKAGE / "rviz" / "fleet.rviz").read_text())["Visualization Manager"]
+    assert config["Global Options"]["Fixed Frame"] == topics.FRAME
+    (display,) = [d for d in config["Displays"] if d["Class"] == "rviz_default_plugins/MarkerArray"]
+    assert display["Topic"]["Value"] == markers.TOPIC
+    assert (
+        display["Topic"]["Durability Policy"]
+        == "Transient Local"
+        == markers.QOS.durability.name.title().replace("_", " ")
+    )
+    assert set(display["Namespaces"]) == {"arena", "buoys", "sensing", "labels", "targets", "trails", "target_labels"}

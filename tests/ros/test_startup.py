@@ -1,0 +1,75 @@
+"""Start-up that is proven: each process's own DDS profile, and /dev/shm left clean by SIGKILLed runs."""
+
+import json
+import os
+import signal
+import time
+from pathlib import Path
+
+from conftest import PY, process_gone, run_fleet, run_fleet_as, start_fleet, wait_for_json
+
+from bob_sim.ros import orchestrator, processes, shm_files
+from bob_sim.ros.dds_profile import profile_xml
+
+SMALL = ["--agents", "3", "--k", "2", "--arena", "8"]
+
+
+def test_every_process_has_its_own_participant_id_and_the_world_a_segment_sized_from_the_fleet(tmp_path) -> None:
+    result = run_fleet(tmp_path / "run", *SMALL, "--steps", "20")
+    assert result["ok"]
+    profiles = sorted((tmp_path / "run" / "dds").glob("*.xml"))
+    assert len(profiles) == result["processes"] == 3 + 1 + 1 + 1  # bob_0..2, world, metrics, target_0
+    ids = sorted(int(p.read_text().split("<participantID>")[1].split("<")[0]) for p in profiles)
+    assert ids == list(range(len(profiles)))
+    assert profile_xml(0, 2**20) in {p.read_text() for p in profiles}  # the world: id 0, 1 MiB for 3 buoys
+
+
+def test_the_files_of_a_sigkilled_run_are_removed_at_the_next_start_and_no_others(tmp_path: Path) -> None:
+    run_dir = tmp_path / "killed"
+    fleet = start_fleet(run_dir, *SMALL, "--steps", "1000000")
+    info = wait_for_json(run_dir / "fleet.json")
+    registry = shm_files.REGISTRY_DIR / f"{fleet.pid}.json"
+    files = json.loads(registry.read_text())["files"]
+    assert any(n.startswith("fastrtps_port") for n in files) and sum(n.endswith("_el") for n in files) >= 6
+    os.kill(fleet.pid, signal.SIGKILL)  # the orchestrator first, so nobody stops the nodes gracefully
+    for process in info["processes"].values():
+        os.killpg(process["pid"], signal.SIGKILL)
+    fleet.wait()
+    deadline = time.monotonic() + 30
+    while not all(process_gone(p["pid"]) for p in info["processes"].values()) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    left = [n for n in files if (shm_files.SHM / n).exists()]
+    assert left, "a SIGKILLed fleet left nothing to clean: the test would prove nothing"
+    # Another program's file, and a registered name that another program has since created anew.
+    foreign = shm_files.SHM / f"fastrtps_bobtest{os.getpid()}_el"
+    reused = shm_files.SHM / next(n for n in left if not n.startswith("sem."))
+    try:
+        foreign.write_text("")
+        reused.unlink()
+        reused.write_text("")
+        result = run_fleet(tmp_path / "next", *SMALL, "--steps", "10")
+        assert result["ok"] and result["shm_files_cleaned"] >= len(left) - 1
+        assert [n for n in left if (shm_files.SHM / n).exists()] == [reused.name]
+        assert foreign.exists() and not registry.exists()
+    finally:
+        foreign.unlink(missing_ok=True)
+        reused.unlink(missing_ok=True)
+
+
+def test_a_node_with_matched_endpoints_that_hears_nothing_fails_the_start_up(tmp_path, monkeypatch) -> None:
+    """bob_1 matches every endpoint but drops its inbox: without a round trip the world would start and
+    lose it at step 1; with it, the run fails before step 1, naming bob_1."""
+
+    def spawn(name: str, command: list[str], *rest):
+        if name == "bob_1":
+            command = [PY, str(Path(__file__).parent / "deaf_agent.py"), *command[3:]]
+        return processes.spawn(name, command, *rest)
+
+    monkeypatch.setattr(orchestrator, "spawn", spawn)
+    argv = [*SMALL, "--steps", "50", "--startup-timeout", "8", "--out", str(tmp_path / "run"), "--json"]
+    status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+    result = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert status == 1 and result["steps"] == 0
+    assert result["failure"] == "not ready in time: bob_1"
+    log = (tmp_path / "run" / "logs" / "bob_1.log").read_text()
+    assert "Traceback" not in log  # the deaf agent ran: it was the round trip that stopped the run
