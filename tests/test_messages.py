@@ -27,6 +27,24 @@ def test_pose_and_twist_round_trip_bit_for_bit() -> None:
     assert step == 2 and points == [(x, y), (y, x)]
 
 
+def yaw_of(q) -> float:
+    """The TOPICS.md formula a drive author uses."""
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y**2 + q.z**2))
+
+
+def test_poses_carry_their_heading_as_a_yaw_quaternion() -> None:
+    stamp = messages.StepClock(1.0).stamp(1)
+    for yaw in (0.0, 0.7, -2.5, math.pi / 2):
+        q = messages.pose_stamped(1.0, 2.0, stamp, yaw).pose.orientation
+        assert (q.x, q.y) == (0.0, 0.0) and q.z**2 + q.w**2 == pytest.approx(1.0)
+        assert yaw_of(q) == pytest.approx(yaw)
+    poses = messages.pose_array([(0.0, 0.0), (1.0, 1.0)], stamp, [0.3, -1.2]).poses
+    assert [yaw_of(p.orientation) for p in poses] == pytest.approx([0.3, -1.2])
+    assert [p.orientation.w for p in messages.pose_array([(0.0, 0.0)], stamp).poses] == [1.0]
+    with pytest.raises(ValueError):
+        messages.pose_array([(0.0, 0.0)], stamp, [0.1, 0.2])
+
+
 def test_beacon_rows_round_trip() -> None:
     rows = [
         messages.BeaconRow(3, 10, 1.5, -2.25, (0.5, 0.75, 9), True),

@@ -1,6 +1,7 @@
 """The world's step order and kinematics (MODEL.md sections 3, 5, 6): wall clamp, coverage timing,
 synchronous reads, the metrics Xi and Theta, and the counter-based random streams."""
 
+import math
 import statistics
 from dataclasses import replace
 
@@ -60,6 +61,25 @@ def test_agent_pushing_into_a_wall_keeps_its_velocity_as_inertia() -> None:
         w.step()
         assert w.agents[0].x == 14.5
         assert w.agents[0].vx == pytest.approx(0.1, abs=1e-6)
+
+
+def test_headings_follow_each_last_move_and_hold_while_still() -> None:
+    w = world(agents=3)
+    assert w.world.agent_headings == [0.0] * 3 and w.world.target_headings == [0.0]
+    w.world.agents = [(0.0, 0.0), (14.45, 3.0), (1.0, 1.0)]
+    w.world.agent_commands = [(0.0, 0.1), (0.1, 0.1), (-0.1, 0.0)]
+    w.world.move_agents()
+    assert w.world.agent_headings == pytest.approx([math.pi / 2, math.atan2(0.1, 0.05), math.pi])  # wall: the clamped move
+    w.world.agent_commands = [(0.0, 0.0), (0.1, 0.0), (0.0, -0.1)]
+    w.world.move_agents()
+    assert w.world.agent_headings == pytest.approx([math.pi / 2, math.atan2(0.1, 0.05), -math.pi / 2])
+    w.world.live[2] = False
+    w.world.agent_commands[2] = (0.1, 0.0)
+    w.world.move_agents()
+    assert w.world.agent_headings[2] == pytest.approx(-math.pi / 2)  # a dead buoy stays, heading too
+    w.world.targets, w.world.target_commands = [(0.0, 0.0)], [(-0.1, -0.1)]
+    w.world.move_targets()
+    assert w.world.target_headings == pytest.approx([-3 * math.pi / 4])
 
 
 # --- Sensing -----------------------------------------------------------------------------------------

@@ -5,12 +5,16 @@ import signal
 import subprocess
 from pathlib import Path
 
+import pytest
 from conftest import PY, domain_env, start_fleet, wait_for_json
 
 from bob_interfaces import topics
 
 PROBE = Path(__file__).parent / "probe.py"
-ECHOED = ["/bob_1/beacon", "/bob_1/inbox", "/bob_1/mode", "/bob_1/pose", "/swarm/modes", "/clock", "/metrics/xi"]
+ECHOED = [
+    "/bob_1/beacon", "/bob_1/inbox", "/bob_1/mode", "/bob_1/pose", "/target_0/pose", "/swarm/agents", "/swarm/modes",
+    "/clock", "/metrics/xi",
+]  # fmt: skip
 
 
 def test_three_buoy_fleet_matches_the_topic_contract(tmp_path: Path) -> None:
@@ -51,6 +55,11 @@ def test_three_buoy_fleet_matches_the_topic_contract(tmp_path: Path) -> None:
     assert {inbox["data"][r * 9] for r in range(len(inbox["data"]) // 9)} <= {0.0, 2.0}
     assert messages["/bob_1/mode"]["data"] in (topics.SEARCH, topics.TRACK)
     assert messages["/bob_1/pose"]["header"]["frame_id"] == topics.FRAME
+    turns = [messages[n]["pose"]["orientation"] for n in ("/bob_1/pose", "/target_0/pose")]
+    turns += [pose["orientation"] for pose in messages["/swarm/agents"]["poses"]]
+    for turn in turns:  # the heading of each body's last move, as a yaw about z
+        assert turn["x"] == turn["y"] == 0.0 and turn["z"] ** 2 + turn["w"] ** 2 == pytest.approx(1.0)
+    assert sum(turn["w"] != 1.0 for turn in turns) >= 3  # moving bodies are turned (search moves every step)
     assert len(messages["/swarm/modes"]["data"]) == 1 + 3
     assert messages["/clock"]["clock"]["sec"] >= 1
     assert 0.0 <= messages["/metrics/xi"]["data"] <= 1.0

@@ -57,3 +57,10 @@ def cap_speed(vx: float, vy: float, v_max: float) -> tuple[float, float]:
     if speed > v_max:
         return v_max * vx / speed, v_max * vy / speed
     return vx, vy
+
+
+def heading(previous: Point, now: Point, held: float) -> float:
+    """The yaw (radians, counter-clockwise from x) of the move from `previous` to `now`; `held` if none."""
+    if now == previous:
+        return held
+    return math.atan2(now[1] - previous[1], now[0] - previous[0])

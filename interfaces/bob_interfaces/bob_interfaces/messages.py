@@ -9,7 +9,7 @@ from array import array
 from collections.abc import Sequence
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, TwistStamped
+from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped, Quaternion, TwistStamped
 from std_msgs.msg import Float64MultiArray, Header, MultiArrayDimension, MultiArrayLayout, UInt32MultiArray
 
 from bob_interfaces.beacon import (  # noqa: F401 - BeaconRow, MessageError, beacon_values: part of this API
@@ -69,13 +69,18 @@ def _step(stamp: Time, clock: StepClock, exact: bool) -> int:
     return clock.step_of(stamp) if exact else clock.step_within(stamp)
 
 
-def pose_stamped(x: float, y: float, stamp: Time) -> PoseStamped:
+def yaw_quaternion(yaw: float) -> Quaternion:
+    """The orientation turned by `yaw` radians about z (counter-clockwise from x)."""
+    return Quaternion(z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
+
+
+def pose_stamped(x: float, y: float, stamp: Time, yaw: float = 0.0) -> PoseStamped:
     msg = PoseStamped()
     msg.header.stamp = stamp
     msg.header.frame_id = FRAME
     msg.pose.position.x = x
     msg.pose.position.y = y
-    msg.pose.orientation.w = 1.0
+    msg.pose.orientation = yaw_quaternion(yaw)
     return msg
 
 
@@ -95,13 +100,18 @@ def read_position(
     return _step(header.stamp, clock, exact), x / scale, y / scale
 
 
-def pose_array(points: Sequence[tuple[float, float]], stamp: Time) -> PoseArray:
+def pose_array(
+    points: Sequence[tuple[float, float]], stamp: Time, yaws: Sequence[float] | None = None
+) -> PoseArray:
+    """Poses at `points`, each turned by its yaw (none turned without `yaws`)."""
     msg = PoseArray()
     msg.header.stamp = stamp
     msg.header.frame_id = FRAME
-    msg.poses = [Pose(position=Point(x=float(x), y=float(y))) for x, y in points]
-    for pose in msg.poses:
-        pose.orientation.w = 1.0
+    turns = [yaw_quaternion(yaw) for yaw in yaws] if yaws is not None else [Quaternion() for _ in points]
+    msg.poses = [
+        Pose(position=Point(x=float(x), y=float(y)), orientation=turn)
+        for (x, y), turn in zip(points, turns, strict=True)
+    ]
     return msg
 
 

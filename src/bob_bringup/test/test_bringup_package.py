@@ -7,7 +7,9 @@ from pathlib import Path
 import yaml
 
 from bob_interfaces import topics
+from bob_interfaces.messages import StepClock
 from bob_sim.ros import markers, orchestrator
+from bob_sim.viewing.frames import FrameAssembler
 
 PACKAGE = Path(__file__).resolve().parents[1]
 
@@ -55,4 +57,13 @@ def test_fleet_rviz_shows_the_markers_topic_in_the_map_frame() -> None:
         == "Transient Local"
         == markers.QOS.durability.name.title().replace("_", " ")
     )
-    assert set(display["Namespaces"]) == {"arena", "buoys", "sensing", "labels", "targets", "trails", "target_labels"}
+    assert set(display["Namespaces"]) == published_namespaces()
+
+
+def published_namespaces() -> set[str]:
+    """The marker namespaces of a frame with one buoy, one target and the buoy's repulsion ring."""
+    frames = FrameAssembler()
+    for part, rows in (("agents", [(0.0, 0.0)]), ("targets", [(1.0, 1.0)]), ("modes", [0])):
+        frame = frames.add(part, 1, rows)
+    built = markers.MarkerBuilder(arena=10.0, rho=1.0).build(frame, StepClock(1.0).stamp(1), {0: 2.0})
+    return {marker.ns for marker in built.markers}

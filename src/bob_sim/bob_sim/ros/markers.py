@@ -20,12 +20,12 @@ import sys
 from collections.abc import Mapping
 
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import Point, Pose, Quaternion
+from geometry_msgs.msg import Point, Pose
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from bob_interfaces import diagnostics, spinning, topics
+from bob_interfaces import diagnostics, messages, spinning, topics
 from bob_interfaces.params import Param
 from bob_sim.ros.snapshots import SnapshotViewer
 from bob_sim.viewing.frames import Frame
@@ -53,8 +53,7 @@ def mode_colour(mode: int) -> tuple[float, float, float]:
 
 def pose(x: float, y: float, z: float = 0.0, heading: float = 0.0) -> Pose:
     """A pose at (x, y, z) turned by `heading` radians about z."""
-    turn = Quaternion(z=math.sin(heading / 2.0), w=math.cos(heading / 2.0))
-    return Pose(position=Point(x=float(x), y=float(y), z=z), orientation=turn)
+    return Pose(position=Point(x=float(x), y=float(y), z=z), orientation=messages.yaw_quaternion(heading))
 
 
 class MarkerBuilder:

@@ -184,12 +184,13 @@ class WorldNode(Node):
             self.record.first_step_at = now
         stamp = self.clock.stamp(self.t)
         self.clock_pub.publish(Clock(clock=stamp))
-        self.swarm_agents_pub.publish(messages.pose_array(self.world.agents, stamp))
-        self.swarm_targets_pub.publish(messages.pose_array(self.world.targets, stamp))
-        for m, seen in enumerate(self.world.target_inputs()):
+        world = self.world
+        self.swarm_agents_pub.publish(messages.pose_array(world.agents, stamp, world.agent_headings))
+        self.swarm_targets_pub.publish(messages.pose_array(world.targets, stamp, world.target_headings))
+        for m, seen in enumerate(world.target_inputs()):
             if self.barrier.targets[m].alive:
                 pose, contacts, others = self.target_pubs[m]
-                pose.publish(messages.pose_stamped(*seen.pose, stamp))
+                pose.publish(messages.pose_stamped(*seen.pose, stamp, world.target_headings[m]))
                 contacts.publish(messages.pose_array(seen.contacts, stamp))
                 others.publish(messages.pose_array(seen.others, stamp))
         if self.settings.mode == "lockstep":
@@ -225,7 +226,7 @@ class WorldNode(Node):
         stamp = self.clock.stamp(self.t)
         for i, seen in self.world.agent_inputs(self.t).items():
             pose, detections, _ = self.agent_pubs[i]
-            pose.publish(messages.pose_stamped(*seen.pose, stamp))
+            pose.publish(messages.pose_stamped(*seen.pose, stamp, self.world.agent_headings[i]))
             detections.publish(messages.pose_array(seen.detections, stamp))
 
     def _publish_link_layer(self) -> None:

@@ -7,11 +7,10 @@ target keeps a short trail of its recent positions. Pure Python: the markers nod
 and the bag replay all feed the same assembler.
 """
 
-import math
 from collections import deque
 from dataclasses import dataclass
 
-Point = tuple[float, float]
+from bob_interfaces.geometry import Point, heading
 PARTS = ("agents", "targets", "modes")
 
 
@@ -46,10 +45,7 @@ def headings(previous: list[Point], now: list[Point], held: list[float]) -> list
     """The direction of each body's move from `previous` to `now`; `held` where it did not move."""
     if len(previous) != len(now):
         return [0.0] * len(now)
-    return [
-        math.atan2(y - py, x - px) if (x, y) != (px, py) else h
-        for (px, py), (x, y), h in zip(previous, now, held, strict=True)
-    ]
+    return [heading(p, q, h) for p, q, h in zip(previous, now, held, strict=True)]
 
 
 class FrameAssembler:

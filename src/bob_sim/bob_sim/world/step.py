@@ -1,7 +1,8 @@
 """The world's side of one step (MODEL.md section 3), written once for the reference engine and the
 world node.
 
-The world holds the true positions of agents and targets, the velocity each was last commanded, and
+The world holds the true positions of agents and targets, their headings (the direction of their last
+move, 0 before any: the orientation of the pose topics), the velocity each was last commanded, and
 which agents take part (a fleet's dead buoys neither sense, are sensed, nor move; a dead target's
 node is gone but its body stays, still). In step order:
 - phase A: `coverage` of the step, and each target's inputs (`target_inputs`: the agents in contact
@@ -18,7 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TypeVar
 
-from bob_interfaces.geometry import Point
+from bob_interfaces.geometry import Point, heading
 from bob_metrics.metrics import coverage
 from bob_sim.scenario import Scenario
 from bob_sim.world.kinematics import agent_bound, moved
@@ -55,6 +56,8 @@ class World:
         self.bound = agent_bound(world.arena, world.wall_margin)
         self.agents = [agent_start(key, i, world.arena) for i in range(scenario.agents)]
         self.targets = [target_start(key, m, world.arena) for m in range(scenario.target_count)]
+        self.agent_headings = [0.0] * scenario.agents
+        self.target_headings = [0.0] * scenario.target_count
         self.agent_commands: list[Point] = [(0.0, 0.0)] * scenario.agents
         self.target_commands: list[Point] = [(0.0, 0.0)] * scenario.target_count
         self.live = [True] * scenario.agents  # agents taking part
@@ -83,7 +86,9 @@ class World:
         ]
 
     def move_targets(self) -> None:
-        self.targets = [moved(p, v, self.half) for p, v in zip(self.targets, self.target_commands, strict=True)]
+        before = self.targets
+        self.targets = [moved(p, v, self.half) for p, v in zip(before, self.target_commands, strict=True)]
+        self.target_headings = [heading(*move, h) for *move, h in zip(before, self.targets, self.target_headings)]
 
     # ---- phases B and C ----
 
@@ -105,7 +110,8 @@ class World:
 
     def move_agent(self, i: int) -> None:
         if self.live[i]:
-            self.agents[i] = moved(self.agents[i], self.agent_commands[i], self.bound)
+            before, self.agents[i] = self.agents[i], moved(self.agents[i], self.agent_commands[i], self.bound)
+            self.agent_headings[i] = heading(before, self.agents[i], self.agent_headings[i])
 
     def move_agents(self) -> None:
         for i in range(len(self.agents)):
