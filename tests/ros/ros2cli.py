@@ -66,11 +66,24 @@ def _listener_pid(port: int) -> int | None:
     return None
 
 
+def _daemons_of(owner: str) -> set[int]:
+    """The live ros2 daemons whose environment carries BOB_DAEMON_OWNER=`owner`."""
+    mark, found = f"BOB_DAEMON_OWNER={owner}".encode(), set()
+    for proc in Path("/proc").iterdir():
+        with contextlib.suppress(OSError, ValueError):
+            if mark in (proc / "environ").read_bytes().split(b"\0") and b"ros2-daemon" in (proc / "cmdline").read_bytes():
+                found.add(int(proc.name))
+    return found
+
+
 class Daemon:
-    """`ros2 daemon start` in the CLI's environment; stopped at exit by its PID (found by its port)."""
+    """`ros2 daemon start` in the CLI's environment; at exit every daemon it started is stopped by PID,
+    also one from an attempt that came up too late (found by a mark in its environment)."""
 
     def __init__(self, env: dict[str, str]) -> None:
-        self.env, self.port = env, DAEMON_BASE_PORT + int(env["ROS_DOMAIN_ID"])
+        self.owner = f"{os.getpid()}-{time.monotonic_ns()}"
+        self.env = {**env, "BOB_DAEMON_OWNER": self.owner}
+        self.port = DAEMON_BASE_PORT + int(env["ROS_DOMAIN_ID"])
 
     def __enter__(self) -> "Daemon":
         assert _listener_pid(self.port) is None, f"a daemon already serves domain {self.env['ROS_DOMAIN_ID']}"
@@ -91,12 +104,13 @@ class Daemon:
         return self
 
     def __exit__(self, *_: object) -> None:
-        with contextlib.suppress(ProcessLookupError):
-            os.kill(self.pid, signal.SIGTERM)
-        deadline = time.monotonic() + 10
-        while _listener_pid(self.port) == self.pid:
-            if time.monotonic() > deadline:  # still our daemon (it holds the port): kill it
-                os.kill(self.pid, signal.SIGKILL)
+        deadline, sent = time.monotonic() + 10, signal.SIGTERM
+        while daemons := _daemons_of(self.owner):
+            for pid in daemons:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, sent)
+            if time.monotonic() > deadline:
+                sent = signal.SIGKILL
             time.sleep(0.1)
 
 

@@ -15,11 +15,20 @@ from bob_sim.ros.domain import DomainLease
 OPTIONS = {"agents": "5", "k": "2", "steps": "150", "seed": "4", "arena": "8", "targets": "2"}
 
 
+@pytest.fixture(scope="module")
+def leases():
+    held: list[DomainLease] = []
+    yield held
+    for lease in held:
+        lease.release()
+
+
 @pytest.fixture
-def domain():
-    lease = DomainLease()
-    yield lease.domain_id
-    lease.release()
+def domain(leases: list[DomainLease]) -> int:
+    """A domain no earlier test of this module used (each lease is held to the module's end), so nothing
+    an earlier launch left behind can meet the next one."""
+    leases.append(DomainLease())
+    return leases[-1].domain_id
 
 
 def test_a_lockstep_fleet_launch_equals_bob_fleet(built_workspace: Path, domain: int, tmp_path: Path) -> None:
