@@ -73,3 +73,22 @@ def test_a_node_with_matched_endpoints_that_hears_nothing_fails_the_start_up(tmp
     assert result["failure"] == "not ready in time: bob_1"
     log = (tmp_path / "run" / "logs" / "bob_1.log").read_text()
     assert "Traceback" not in log  # the deaf agent ran: it was the round trip that stopped the run
+
+
+def test_a_world_stuck_before_it_reports_fails_the_run_instead_of_hanging_it(tmp_path, monkeypatch) -> None:
+    """A world process that never reports (as one blocked inside Fast DDS's participant creation was seen
+    to) ends the run once the start-up timeout and a grace have passed, naming the world's log."""
+
+    def spawn(name: str, command: list[str], *rest):
+        if name == "world":
+            command = [PY, "-c", "import time; time.sleep(600)"]
+        return processes.spawn(name, command, *rest)
+
+    monkeypatch.setattr(orchestrator, "spawn", spawn)
+    monkeypatch.setattr(orchestrator, "WORLD_REPORT_GRACE_S", 2.0)
+    argv = [*SMALL, "--steps", "50", "--startup-timeout", "3", "--out", str(tmp_path / "run"), "--json"]
+    status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+    result = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert status == 1 and result["steps"] == 0 and not result["ok"]
+    assert result["failure"].startswith("the world reported neither ready nor a failed start-up within")
+    assert "world.log" in result["failure"]

@@ -51,6 +51,7 @@ DEFAULT_STEPS = 2000
 # about 1 s every time and ran 45% faster. So small fleets get a process per buoy, larger ones groups.
 SOLO_UP_TO = 10
 GROUP_SIZE = 10
+WORLD_REPORT_GRACE_S = 30.0  # beyond the start-up timeout, by which the world must have reported either way
 RECORDER_DRAIN_S = 10.0  # how long a completed run waits for the recorder to take the last messages
 
 
@@ -217,6 +218,7 @@ class FleetRun:
         self.exit_log = ExitLog()
         self.restarts: list[dict] = []
         self.failure: str | None = None
+        self.ready = False  # the world reported every node ready
         self.recorder: Child | None = None
         self.view_url: str | None = None
         names = process_names(scenario, args)
@@ -300,7 +302,7 @@ class FleetRun:
             signal.signal(sig, on_signal)
         started = time.monotonic()
         interrupted = None
-        self.shm_cleaned = shm_files.clean_stale()  # what SIGKILLed runs left in /dev/shm
+        self.shm_cleaned = shm_files.clean_stale() + shm_files.clean_unborn_ports()  # what dead runs left
         self.namespaces_cleaned = netns.clean_stale()  # and the namespaces of dead --hosts netns runs
         try:
             if self.network is not None:
@@ -330,7 +332,7 @@ class FleetRun:
 
     def monitor(self) -> None:
         world, metrics = self.world, self.metrics
-        last_line = 0.0
+        last_line, report_by = 0.0, time.monotonic() + self.settings.startup_timeout + WORLD_REPORT_GRACE_S
         while True:
             self.exit_log.note(self.children)
             try:
@@ -353,6 +355,12 @@ class FleetRun:
                 return
             if not metrics.alive() and self.metrics_done is None and self.events.empty():
                 self.failure = f"metrics process exited with status {metrics.process.returncode} (see {metrics.log})"
+                return
+            if not self.ready and self.failure is None and time.monotonic() > report_by:
+                self.failure = (
+                    f"the world reported neither ready nor a failed start-up within the start-up timeout "
+                    f"{self.settings.startup_timeout:g} s + {WORLD_REPORT_GRACE_S:g} s (stuck in DDS start-up? see {world.log})"
+                )
                 return
             if self.recorder_lost():
                 return
@@ -402,6 +410,7 @@ class FleetRun:
                 cause = self.dead[-1]["cause"]
                 print(f"bob-fleet: {event['node']} dead at step {event['step']} ({cause})", file=sys.stderr)
         elif kind is Event.READY:
+            self.ready = True
             shm_files.register(child.pid for child in self.children)
             self.announce(event["startup_s"])
         elif kind is Event.REJOINED:
@@ -484,6 +493,7 @@ class FleetRun:
             # A completed run: the recorder closes the bag by itself once the last step is in.
             with contextlib.suppress(subprocess.TimeoutExpired):
                 self.recorder.process.wait(timeout=RECORDER_DRAIN_S)
+        shm_files.register(child.pid for child in self.children)  # also a failed start-up's files, for clean_stale
         # The recorder goes last, so it keeps recording until every other node has stopped.
         killed = stop_all([c for c in self.children if c is not self.recorder]) + stop_all(recorder)
         if killed and not self.args.json:

@@ -7,6 +7,11 @@ hold open (their own, never those they only read) in REGISTRY_DIR/<pid>.json, wi
 the processes' pids and start times. A later run removes a registry's files only when every process
 it names is dead, and each file only if it is still the same file (same inode) and no live process has
 it open or mapped: so only this project's dead runs' files go, never another program's.
+
+One kind of file goes whoever left it: an unborn port, a `fastrtps_port<N>` of size 0 that nobody has open
+or mapped. Its creator died between creating the file and sizing it (measured here: a fleet torn down
+during start-up), and every participant that later opens port N waits for it forever inside Fast DDS
+(boost's open-or-create spins while the file is empty). It can hold nothing, so no program loses by it.
 """
 
 import contextlib
@@ -14,12 +19,15 @@ import json
 import os
 import re
 import tempfile
+import time
 from collections.abc import Iterable
 from pathlib import Path
 
 SHM = Path("/dev/shm")
 REGISTRY_DIR = Path(tempfile.gettempdir()) / "bob-fleet-shm"
 LOCK = re.compile(r"fastrtps_(\w+?)_(el|sl)")
+PORT = re.compile(r"fastrtps_port\d+")
+UNBORN_AGE_S = 10.0  # an empty port younger than this may still be being created
 
 
 def start_time(pid: int) -> int | None:
@@ -125,3 +133,18 @@ def _read(path: Path) -> dict:
     except (OSError, json.JSONDecodeError):
         return {}
     return record if isinstance(record, dict) else {}
+
+
+def clean_unborn_ports(min_age_s: float = UNBORN_AGE_S) -> list[str]:
+    """Remove every unborn port (size 0, older than `min_age_s`, open or mapped by no one) and its
+    unused creation mutex; the names removed."""
+    now, used, removed = time.time(), in_use(), []
+    for entry in os.scandir(SHM):
+        with contextlib.suppress(OSError):
+            info = entry.stat()
+            if PORT.fullmatch(entry.name) and info.st_size == 0 and now - info.st_mtime > min_age_s:
+                for name in (entry.name, f"sem.{entry.name}_mutex"):
+                    if name not in used and (SHM / name).exists():
+                        (SHM / name).unlink()
+                        removed.append(name)
+    return removed
