@@ -22,9 +22,10 @@ def start(out: Path, n: int, per: int, seed: int, args: argparse.Namespace) -> d
     command = [
         sys.executable, "-m", "bob_sim.ros.orchestrator", "--agents", str(n), "--k", "4", "--arena", "12",
         "--steps", str(args.steps), "--seed", str(seed), "--agents-per-process", str(per), "--tolerate-lost",
-        "--spawn-gap", str(args.spawn_gap), "--startup-timeout", str(args.startup_timeout), "--out", str(out),
-        "--json",
+        "--startup-timeout", str(args.startup_timeout), "--out", str(out), "--json",
     ]  # fmt: skip
+    if args.spawn_gap is not None:
+        command += ["--spawn-gap", str(args.spawn_gap)]
     done = subprocess.run(command, capture_output=True, text=True, timeout=600)
     lines = done.stdout.strip().splitlines()
     result = json.loads(lines[-1]) if lines else {"ok": False, "failure": done.stderr[-500:], "dead_nodes": []}
@@ -44,7 +45,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--starts", type=int, default=100)
     parser.add_argument("--steps", type=int, default=20)
-    parser.add_argument("--spawn-gap", type=float, default=0.25)
+    parser.add_argument("--spawn-gap", type=float, help="seconds between spawns (default: bob-fleet's)")
     parser.add_argument("--startup-timeout", type=float, default=60.0)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
@@ -71,7 +72,8 @@ def main() -> None:
     if args.json:
         print(json.dumps({**summary, "runs": runs}))
         return
-    print(f"BoB fleet soak, spawn gap {args.spawn_gap} s; load: {load}")
+    gap = "bob-fleet's default" if args.spawn_gap is None else f"{args.spawn_gap} s"
+    print(f"BoB fleet soak, spawn gap {gap}; load: {load}")
     print(f"  {summary['starts']} start-ups: {summary['with_deaf_node']} with a deaf node, {summary['with_lost_node']} "
           f"with a lost node, {summary['with_dead_process']} with a dead process, {summary['failed']} failed; "
           f"mean start-up {summary['mean_startup_s']:.1f} s")  # fmt: skip

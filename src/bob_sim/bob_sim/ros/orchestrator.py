@@ -98,8 +98,9 @@ def build_parser() -> argparse.ArgumentParser:
         "targets and metrics on one more, UDP only with discovery by initial peers",
     )  # fmt: skip
     parser.add_argument(
-        "--spawn-gap", type=float, default=SPAWN_GAP_S, metavar="S",
-        help=f"seconds between two process starts (default: {SPAWN_GAP_S})",
+        "--spawn-gap", type=float, metavar="S",
+        help=f"seconds between two process starts (default: 0 with the per-process profiles, whose explicit "
+        f"participant ids leave nothing to race on; {SPAWN_GAP_S} with --transport builtin-shm)",
     )  # fmt: skip
     parser.add_argument(
         "--tolerate-lost", action="store_true",
@@ -122,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         scenario = check_fleet(scenario_from(args))
         options_checked(args)
         fleet_options.check_options(args)
-        if not 0.0 <= args.spawn_gap <= 10.0:
+        if args.spawn_gap is not None and not 0.0 <= args.spawn_gap <= 10.0:
             raise ParameterError("--spawn-gap", args.spawn_gap, "seconds in [0, 10]")
         if args.max_restarts < 0:
             raise ParameterError("--max-restarts", args.max_restarts, "an integer >= 0")
@@ -197,6 +198,13 @@ def check_hosts(args: argparse.Namespace) -> None:
         raise ParameterError("--view", args.view, "not given with --hosts netns (the page would be inside a namespace)")
 
 
+def spawn_gap(args: argparse.Namespace) -> float:
+    """--spawn-gap, or its default: none where every process has its participant id (the profiles)."""
+    if args.spawn_gap is not None:
+        return args.spawn_gap
+    return SPAWN_GAP_S if args.transport == "builtin-shm" else 0.0
+
+
 class FleetRun:
     def __init__(
         self, scenario: Scenario, args: argparse.Namespace, domain_id: int, participants: list[int] | None = None
@@ -223,7 +231,7 @@ class FleetRun:
         self.view_url: str | None = None
         names = process_names(scenario, args)
         self.participant_ids = dict(zip(names, participants or range(len(names)), strict=True))
-        self.gap = args.spawn_gap
+        self.gap = spawn_gap(args)
         self.network = netns.HostNetwork(len(self.groups)) if args.hosts == "netns" else None
         self.host_of = {group_name(ids): f"buoy{k}" for k, ids in enumerate(self.groups, start=1)}
         self.namespaces_cleaned: list[str] = []
@@ -536,6 +544,7 @@ class FleetRun:
             "hosts": self.args.hosts,
             "namespaces_cleaned": self.namespaces_cleaned,
             "agents_per_process": max(len(g) for g in self.groups),
+            "spawn_gap_s": self.gap,
             "failure": self.failure or (f"interrupted by {interrupted}" if interrupted else None),
             "config": self.scenario.to_dict(),
             "version": code_version(),

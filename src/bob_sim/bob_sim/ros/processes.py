@@ -10,10 +10,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-# Seconds between two spawns (default). Fast DDS gives a participant without an explicit id the first
-# free one by probing; processes starting at the same instant raced for one, and about one fleet in five
-# here had a node whose endpoints matched but which received nothing. 0.25 s apart: none in 25 runs.
-# bob-fleet now gives every process its participant id (bob_sim.ros.dds_profile); --spawn-gap sets this.
+# Seconds between two spawns where participant ids are probed (--transport builtin-shm). Fast DDS gives a
+# participant without an explicit id the first free one by probing; processes starting at the same
+# instant raced for one, and about one fleet in five here had a node whose endpoints matched but which
+# received nothing. 0.25 s apart: none in 25 runs. With the per-process profiles every process has its
+# participant id (bob_sim.ros.dds_profile), and 100 start-ups with no gap had no deaf node.
 SPAWN_GAP_S = 0.25
 
 
