@@ -69,7 +69,8 @@ def test_headings_follow_each_last_move_and_hold_while_still() -> None:
     w.world.agents = [(0.0, 0.0), (14.45, 3.0), (1.0, 1.0)]
     w.world.agent_commands = [(0.0, 0.1), (0.1, 0.1), (-0.1, 0.0)]
     w.world.move_agents()
-    assert w.world.agent_headings == pytest.approx([math.pi / 2, math.atan2(0.1, 0.05), math.pi])  # wall: the clamped move
+    # the buoy at the wall turns along its clamped move, not its command
+    assert w.world.agent_headings == pytest.approx([math.pi / 2, math.atan2(0.1, 0.05), math.pi])
     w.world.agent_commands = [(0.0, 0.0), (0.1, 0.0), (0.0, -0.1)]
     w.world.move_agents()
     assert w.world.agent_headings == pytest.approx([math.pi / 2, math.atan2(0.1, 0.05), -math.pi / 2])

@@ -71,7 +71,8 @@ def _daemons_of(owner: str) -> set[int]:
     mark, found = f"BOB_DAEMON_OWNER={owner}".encode(), set()
     for proc in Path("/proc").iterdir():
         with contextlib.suppress(OSError, ValueError):
-            if mark in (proc / "environ").read_bytes().split(b"\0") and b"ros2-daemon" in (proc / "cmdline").read_bytes():
+            environment, command_line = (proc / "environ").read_bytes(), (proc / "cmdline").read_bytes()
+            if mark in environment.split(b"\0") and b"ros2-daemon" in command_line:
                 found.add(int(proc.name))
     return found
 

@@ -100,9 +100,7 @@ def read_position(
     return _step(header.stamp, clock, exact), x / scale, y / scale
 
 
-def pose_array(
-    points: Sequence[tuple[float, float]], stamp: Time, yaws: Sequence[float] | None = None
-) -> PoseArray:
+def pose_array(points: Sequence[tuple[float, float]], stamp: Time, yaws: Sequence[float] | None = None) -> PoseArray:
     """Poses at `points`, each turned by its yaw (none turned without `yaws`)."""
     msg = PoseArray()
     msg.header.stamp = stamp

@@ -365,9 +365,10 @@ class FleetRun:
                 self.failure = f"metrics process exited with status {metrics.process.returncode} (see {metrics.log})"
                 return
             if not self.ready and self.failure is None and time.monotonic() > report_by:
+                within = f"{self.settings.startup_timeout:g} s + {WORLD_REPORT_GRACE_S:g} s"
                 self.failure = (
                     f"the world reported neither ready nor a failed start-up within the start-up timeout "
-                    f"{self.settings.startup_timeout:g} s + {WORLD_REPORT_GRACE_S:g} s (stuck in DDS start-up? see {world.log})"
+                    f"{within} (stuck in DDS start-up? see {world.log})"
                 )
                 return
             if self.recorder_lost():

@@ -9,7 +9,7 @@ it names is dead, and each file only if it is still the same file (same inode) a
 it open or mapped: so only this project's dead runs' files go, never another program's.
 
 One kind of file goes whoever left it: an unborn port, a `fastrtps_port<N>` of size 0 that nobody has open
-or mapped. Its creator died between creating the file and sizing it (measured here: a fleet torn down
+or mapped. Its creator died between creating the file and sizing it (seen here after fleets torn down
 during start-up), and every participant that later opens port N waits for it forever inside Fast DDS
 (boost's open-or-create spins while the file is empty). It can hold nothing, so no program loses by it.
 """

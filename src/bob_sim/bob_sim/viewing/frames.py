@@ -11,6 +11,7 @@ from collections import deque
 from dataclasses import dataclass
 
 from bob_interfaces.geometry import Point, heading
+
 PARTS = ("agents", "targets", "modes")
 
 

@@ -88,7 +88,8 @@ class World:
     def move_targets(self) -> None:
         before = self.targets
         self.targets = [moved(p, v, self.half) for p, v in zip(before, self.target_commands, strict=True)]
-        self.target_headings = [heading(*move, h) for *move, h in zip(before, self.targets, self.target_headings)]
+        moves = zip(before, self.targets, self.target_headings, strict=True)
+        self.target_headings = [heading(p, q, h) for p, q, h in moves]
 
     # ---- phases B and C ----
 
