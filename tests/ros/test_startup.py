@@ -3,6 +3,7 @@
 import json
 import os
 import signal
+import subprocess
 import time
 from pathlib import Path
 
@@ -92,3 +93,15 @@ def test_a_world_stuck_before_it_reports_fails_the_run_instead_of_hanging_it(tmp
     assert status == 1 and result["steps"] == 0 and not result["ok"]
     assert result["failure"].startswith("the world reported neither ready nor a failed start-up within")
     assert "world.log" in result["failure"]
+
+
+def test_consecutive_start_ups_with_the_default_gap_have_no_deaf_lost_or_dead_node() -> None:
+    """A short run of scripts/soak_fleet.py (its full 100-start run is in the README): six fleets of 10 to
+    15 buoys, 1, 5 or 10 agents per process, started one after another with bob-fleet's default gap."""
+    soak = Path(__file__).resolve().parents[2] / "scripts" / "soak_fleet.py"
+    done = subprocess.run([PY, str(soak), "--starts", "6", "--json"], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    summary = json.loads(done.stdout.strip().splitlines()[-1])
+    assert summary["starts"] == 6 and summary["spawn_gap_s"] is None, summary
+    counts = {key: summary[key] for key in ("with_deaf_node", "with_lost_node", "with_dead_process", "failed")}
+    assert counts == dict.fromkeys(counts, 0), summary["runs"]
