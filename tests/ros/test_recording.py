@@ -114,16 +114,23 @@ def test_a_recorded_bag_holds_every_step_and_reproduces_the_metrics(tmp_path: Pa
 def test_the_world_waits_for_a_late_recorder(tmp_path: Path) -> None:
     """The recorder is frozen for 3 s after spawning: step 1 must wait for it, and the bag lose nothing."""
 
+    resumed: list[float] = []
+
+    def resume(pid: int) -> None:
+        resumed.append(time.time())
+        os.kill(pid, signal.SIGCONT)
+
     class LateRecorder(orchestrator.FleetRun):
         def start(self, params: Path) -> None:
             super().start(params)
             os.kill(self.recorder.pid, signal.SIGSTOP)
-            threading.Timer(3.0, os.kill, (self.recorder.pid, signal.SIGCONT)).start()
+            threading.Timer(3.0, resume, (self.recorder.pid,)).start()
 
     run_dir = tmp_path / "run"
     assert run_fleet_as(LateRecorder, [*SMALL, "--steps", "100", "--out", str(run_dir), "--json"])[0] == 0
     result = json.loads((run_dir / "run.json").read_text())
-    assert result["ok"] and result["startup_s"] >= 2.0 and result["bag"]["complete"]  # normally ready in 0.3 s
+    assert result["ok"] and result["bag"]["complete"]
+    assert resumed and (run_dir / "fleet.json").stat().st_mtime >= resumed[0]  # ready only once it ran again
     bag = read_bag(run_dir / "bag")
     for name in PER_STEP:
         assert steps_of(bag[name]) == list(range(1, 101)), name

@@ -94,14 +94,15 @@ def test_topic_hz_measures_the_clock(fleet) -> None:
     rates = []
     try:
         deadline = time.monotonic() + 30
-        while len(rates) < 3 and time.monotonic() < deadline:
+        while len(rates) < 4 and time.monotonic() < deadline:
             line = hz.stdout.readline()
             if match := re.match(r"average rate: ([\d.]+)", line):
                 rates.append(float(match.group(1)))
     finally:
         hz.send_signal(signal.SIGINT)
         hz.wait(timeout=10)
-    assert len(rates) == 3 and all(0.8 * RATE < r < 1.2 * RATE for r in rates), rates
+    # the first window can include a backlog delivered at once on subscribing: judge the three after it
+    assert len(rates) == 4 and all(0.8 * RATE < r < 1.2 * RATE for r in rates[1:]), rates
 
 
 def test_param_get_on_an_agent(fleet) -> None:
