@@ -45,7 +45,6 @@ ARGUMENTS = {
 }
 TRANSPORTS = ("caller", "profile")
 FLAGS = {"record_trajectory": ("false", "save every step's positions to <out>/trajectory.npz", "--record-trajectory")}
-SPAWN_GAP_S = 0.25  # as bob-fleet (bob_sim.ros.processes): simultaneous starts left a node deaf now and then
 
 
 def is_true(name: str, context) -> bool:
@@ -68,6 +67,7 @@ def fleet_options(context) -> list[str]:
 def launch_fleet(context):
     from bob_interfaces import topics
     from bob_sim.ros.fleet_inputs import launch_profiles, write_fleet_inputs  # the launch file's bob_sim imports
+    from bob_sim.ros.processes import default_spawn_gap
 
     transport = LaunchConfiguration("transport").perform(context)  # one of TRANSPORTS (the argument's choices)
     fleet = topics.fleet_namespace(LaunchConfiguration("namespace").perform(context), "namespace")
@@ -102,7 +102,8 @@ def launch_fleet(context):
     ]
     # With the profile, its transports and not the caller's built-in ones (as bob-fleet's with_profile).
     before = [UnsetEnvironmentVariable("FASTDDS_BUILTIN_TRANSPORTS")] if environments else []
-    staggered = [TimerAction(period=SPAWN_GAP_S * n, actions=[node]) for n, node in enumerate(nodes.values())]
+    gap = default_spawn_gap(explicit_ids=bool(environments))  # as bob-fleet: spaced only where ids are probed
+    staggered = [TimerAction(period=gap * n, actions=[node]) for n, node in enumerate(nodes.values())]
     return [*before, *done, *staggered]
 
 

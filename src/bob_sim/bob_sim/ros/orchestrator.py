@@ -40,7 +40,7 @@ from bob_sim.ros.dds_profile import (
 from bob_sim.ros.domain import DomainLease, fleet_environment
 from bob_sim.ros.exits import UNHEARD, ExitLog, process_of
 from bob_sim.ros.fleet_files import node_parameters, write_fleet_inputs
-from bob_sim.ros.processes import SPAWN_GAP_S, Child, respawn, spawn, stop_all
+from bob_sim.ros.processes import SPAWN_GAP_S, Child, default_spawn_gap, respawn, spawn, stop_all
 from bob_sim.ros.settings import WorldSettings, check_fleet
 from bob_sim.scenario import Scenario
 from bob_sim.version import code_version
@@ -202,7 +202,7 @@ def spawn_gap(args: argparse.Namespace) -> float:
     """--spawn-gap, or its default: none where every process has its participant id (the profiles)."""
     if args.spawn_gap is not None:
         return args.spawn_gap
-    return SPAWN_GAP_S if args.transport == "builtin-shm" else 0.0
+    return default_spawn_gap(explicit_ids=args.transport != "builtin-shm")
 
 
 class FleetRun:

@@ -18,6 +18,11 @@ from pathlib import Path
 SPAWN_GAP_S = 0.25
 
 
+def default_spawn_gap(explicit_ids: bool) -> float:
+    """Seconds between two spawns unless asked: none where every process has its participant id."""
+    return 0.0 if explicit_ids else SPAWN_GAP_S
+
+
 @dataclass
 class Child:
     """A spawned node process; its stdout JSON lines (if piped) go to the shared queue."""
