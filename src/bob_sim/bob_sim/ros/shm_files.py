@@ -138,13 +138,17 @@ def _read(path: Path) -> dict:
 def clean_unborn_ports(min_age_s: float = UNBORN_AGE_S) -> list[str]:
     """Remove every unborn port (size 0, older than `min_age_s`, open or mapped by no one) and its
     unused creation mutex; the names removed."""
-    now, used, removed = time.time(), in_use(), []
+    now, unborn, removed = time.time(), [], []
     for entry in os.scandir(SHM):
         with contextlib.suppress(OSError):
             info = entry.stat()
             if PORT.fullmatch(entry.name) and info.st_size == 0 and now - info.st_mtime > min_age_s:
-                for name in (entry.name, f"sem.{entry.name}_mutex"):
-                    if name not in used and (SHM / name).exists():
-                        (SHM / name).unlink()
-                        removed.append(name)
+                unborn.append(entry.name)
+    used = in_use() if unborn else set()  # the scan of every process only when there is something to remove
+    for port in unborn:
+        for name in (port, f"sem.{port}_mutex"):
+            with contextlib.suppress(OSError):
+                if name not in used and (SHM / name).exists():
+                    (SHM / name).unlink()
+                    removed.append(name)
     return removed
