@@ -111,26 +111,36 @@ def test_a_recorded_bag_holds_every_step_and_reproduces_the_metrics(tmp_path: Pa
     assert info["messages"] == sum(len(records) for records in bag.values())
 
 
-def test_the_world_waits_for_a_late_recorder(tmp_path: Path) -> None:
-    """The recorder is frozen for 3 s after spawning: step 1 must wait for it, and the bag lose nothing."""
-
-    resumed: list[float] = []
+def frozen_at_start(node: str, resumed: list[float]) -> type[orchestrator.FleetRun]:
+    """A FleetRun whose `node` process (recorder or metrics) is stopped for 3 s right after spawning;
+    `resumed` gets the time it runs again."""
 
     def resume(pid: int) -> None:
         resumed.append(time.time())
         os.kill(pid, signal.SIGCONT)
 
-    class LateRecorder(orchestrator.FleetRun):
+    class Frozen(orchestrator.FleetRun):
         def start(self, params: Path) -> None:
             super().start(params)
-            os.kill(self.recorder.pid, signal.SIGSTOP)
-            threading.Timer(3.0, resume, (self.recorder.pid,)).start()
+            pid = getattr(self, node).pid
+            os.kill(pid, signal.SIGSTOP)
+            threading.Timer(3.0, resume, (pid,)).start()
 
+    return Frozen
+
+
+@pytest.mark.parametrize("node", ["recorder", "metrics"])
+def test_the_world_waits_for_a_late_reader(tmp_path: Path, node: str) -> None:
+    """The recorder or the metrics node is frozen for 3 s after spawning: step 1 must wait for it (the other
+    reader of the snapshots does not count for it), the bag lose nothing and the metrics count every step."""
+    resumed: list[float] = []
     run_dir = tmp_path / "run"
-    assert run_fleet_as(LateRecorder, [*SMALL, "--steps", "100", "--out", str(run_dir), "--json"])[0] == 0
+    argv = [*SMALL, "--steps", "100", "--out", str(run_dir), "--json"]
+    assert run_fleet_as(frozen_at_start(node, resumed), argv)[0] == 0
     result = json.loads((run_dir / "run.json").read_text())
     assert result["ok"] and result["bag"]["complete"]
     assert resumed and (run_dir / "fleet.json").stat().st_mtime >= resumed[0]  # ready only once it ran again
+    assert json.loads((run_dir / "metrics.json").read_text())["steps"] == 100
     bag = read_bag(run_dir / "bag")
     for name in PER_STEP:
         assert steps_of(bag[name]) == list(range(1, 101)), name

@@ -38,8 +38,12 @@ def node_parameters(
     recorder's options, with `record`; `namespace`: the fleet namespace /NS, or "")."""
     sc, scenario_file = scenario, str(run_dir / "scenario.yaml")
     world = dataclasses.replace(
-        settings, scenario_file=scenario_file, out_dir=str(run_dir), clock_reader="recorder" if record else ""
-    )  # step 1 waits for the recorder's /clock subscription
+        settings,
+        scenario_file=scenario_file,
+        out_dir=str(run_dir),
+        clock_reader="recorder" if record else "",
+        snapshot_reader="metrics",
+    )  # step 1 waits for the metrics node's snapshot subscriptions and the recorder's /clock one
     params = {f"{namespace}/world": fields(world)}
     if record:
         params[f"{namespace}/recorder"] = {

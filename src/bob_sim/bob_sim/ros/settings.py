@@ -24,6 +24,7 @@ class WorldSettings:
     record_trajectory: bool = param(False, "save every step's positions to trajectory.npz")
     progress_every: float = param(1.0, "time between progress events", unit="s", low=0.05, high=3600.0)
     clock_reader: str = param("", "a node whose /clock subscription step 1 waits for (bob-fleet --record: recorder)")
+    snapshot_reader: str = param("", "a node whose /swarm/* subscriptions step 1 waits for (bob-fleet: metrics)")
 
     def __post_init__(self) -> None:
         check_fields(self)

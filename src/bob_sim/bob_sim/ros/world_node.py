@@ -23,6 +23,7 @@ from pathlib import Path
 
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, UInt32MultiArray
 
@@ -96,17 +97,24 @@ class WorldNode(Node):
             )
 
     def _unmatched(self) -> list[str]:
-        """The topics this node publishes that no subscriber has matched yet (and /clock, until the
-        `clock_reader` node, which subscribes to it last, has matched)."""
+        """The topics this node publishes that no subscriber has matched yet; the fleet snapshots until the
+        `snapshot_reader` node (metrics) has matched them, and /clock until the `clock_reader` node has
+        (a recorder also reads the snapshots, so a count of one would not tell that metrics hears step 1)."""
         pubs = [p for group in (*self.agent_pubs, *self.target_pubs) for p in group] + [self.modes_pub]
         unmatched = [p.topic_name for p in pubs if p.get_subscription_count() == 0]
-        reader = self.settings.clock_reader
-        if reader:
-            readers = self.get_subscriptions_info_by_topic(self.clock_pub.topic_name)
-            known = any(r.node_name == reader for r in readers)
-            if not known or self.clock_pub.get_subscription_count() < len(readers):
-                unmatched.append(self.clock_pub.topic_name)
+        snapshots = (self.swarm_agents_pub, self.swarm_targets_pub, self.modes_pub)
+        readers = [(pub, self.settings.snapshot_reader) for pub in snapshots]
+        readers.append((self.clock_pub, self.settings.clock_reader))
+        for pub, reader in readers:
+            if reader and not self._matched_by(pub, reader) and pub.topic_name not in unmatched:
+                unmatched.append(pub.topic_name)
         return unmatched
+
+    def _matched_by(self, pub: Publisher, reader: str) -> bool:
+        """Whether node `reader` subscribes to `pub`'s topic and every known subscription has matched it."""
+        subscriptions = self.get_subscriptions_info_by_topic(pub.topic_name)
+        known = any(info.node_name == reader for info in subscriptions)
+        return known and pub.get_subscription_count() >= len(subscriptions)
 
     # ---- inputs ----
 
