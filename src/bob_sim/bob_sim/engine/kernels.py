@@ -237,6 +237,24 @@ def insert(nbr, nbr_d2, slot, j, d2):
 
 
 @njit(cache=True, inline="always")
+def resort(nbr, nbr_d2, k, d2_from_i):
+    """nbr[:k] sorted by their distances d2_from_i, by (squared distance, index), with those into nbr_d2[:k].
+
+    The list is nearly sorted (last step's order): the largest entry so far is kept in registers, so an
+    entry in order costs one comparison and no reload, and only one out of order is inserted.
+    """
+    top_d2, top = -math.inf, -1
+    for q in range(k):
+        j = nbr[q]
+        d2 = d2_from_i[j]
+        if top_d2 > d2 or (top_d2 == d2 and top > j):
+            insert(nbr, nbr_d2, q, j, d2)  # the largest stays the one before
+        else:
+            nbr_d2[q] = d2
+            top_d2, top = d2, j
+
+
+@njit(cache=True, inline="always")
 def squared_distance(snap_x, snap_y, i, j):
     dx = snap_x[j] - snap_x[i]
     dy = snap_y[j] - snap_y[i]
@@ -264,9 +282,7 @@ def nearest_neighbours(i, d2_from_i, k, nbr, nbr_d2, listed):
     on the candidates (a radio range) would be one more condition in the count and the insertion,
     and fewer than k heard would end the list early.
     """
-    for q in range(k):
-        j = nbr[q]
-        insert(nbr, nbr_d2, q, j, d2_from_i[j])
+    resort(nbr, nbr_d2, k, d2_from_i)
     worst, last = nbr_d2[k - 1], nbr[k - 1]
     nearer = 0  # agents other than i whose (d2, index) is at most that of the k-th: k, unless one came nearer
     for j in range(d2_from_i.shape[0]):
@@ -392,26 +408,24 @@ def snapshot_sighting(j, a, snap_st, snap_sx, snap_sy):
     snap_sy[j] = a.sy
 
 
-# A step allocates nothing, so it runs without numba's reference counting (_nrt=False): with it, every
-# array handed to an inlined phase function was counted up and down once per agent, atomically, which
-# cost about a third of the step (benchmarks/profile_step.py).
-@njit(cache=True, _nrt=False)
-def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
-    """One whole step of one replica; returns (#targets covered, #agents tracking as recorded).
+@njit(cache=True, inline="always")
+def act(i, a, k, kr, row, heard, n, v_max, snap, p, key, t):
+    """C and D for agent i: share with heard[:n], attraction, repulsion from its kr nearest (row, whose
+    squared distances are in the snapshot's nbr_d2), move."""
+    snap_x, snap_y, snap_st, snap_sx, snap_sy, nbr_d2 = snap
+    share(a, heard, n, snap_st, snap_sx, snap_sy)
+    ax, ay = attraction_velocity(i, a, p, key, t)
+    radius, rx, ry = repulsion_velocity(a, kr, row, nbr_d2, kr, snap_x, snap_y, p)
+    move(a, ax + rx, ay + ry, radius, v_max, p)
 
-    `nbr[i]` holds agent i's neighbours, nearest first (kept from step to step: the next search's start).
-    """
-    snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed, contact, tx0, ty0, near, heard, heard_d2 = work
-    for j in range(agents.shape[0]):
-        snap_x[j] = agents[j].x
-        snap_y[j] = agents[j].y
-    for i in range(agents.shape[0]):  # the table of squared distances (sequential order updates it per agent)
-        for j in range(agents.shape[0]):
-            dist2[i, j] = squared_distance(snap_x, snap_y, i, j)
-    covered = step_targets(targets, snap_x, snap_y, p, key, t, contact, tx0, ty0, near)
-    tracking = perceive_all(agents, targets, p, t)
-    for j in range(agents.shape[0]):
-        snapshot_sighting(j, agents[j], snap_st, snap_sx, snap_sy)
+
+@njit(cache=True, _nrt=False)  # a call of its own, which keeps the plain model's loop small (as step_replica)
+def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
+    """Every agent's C and D under the options that change the neighbours or the order: a repulsion count of
+    its own (agent.k_repulsion), the symmetric network, sequential updates."""
+    snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed = work[:8]
+    heard, heard_d2 = work[12], work[13]
+    snap = (snap_x, snap_y, snap_st, snap_sx, snap_sy, nbr_d2)
     if p.symmetric:  # every agent's neighbours first: who has agent i among its k nearest
         for i in range(agents.shape[0]):
             nearest_neighbours(i, dist2[i], listed_k(agent_k[i], p), nbr[i], nbr_d2, listed)
@@ -424,18 +438,49 @@ def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
             for q in range(kr):
                 nbr_d2[q] = dist2[i, row[q]]
             n = symmetric_neighbours(i, dist2[i], row, nbr, agent_k, k, heard, heard_d2, listed)
-            share(a, heard, n, snap_st, snap_sx, snap_sy)
+            act(i, a, k, kr, row, heard, n, agent_vmax[i], snap, p, key, t)
         else:
             nearest_neighbours(i, dist2[i], listed_k(k, p), row, nbr_d2, listed)
-            share(a, row, k, snap_st, snap_sx, snap_sy)
-        ax, ay = attraction_velocity(i, a, p, key, t)
-        radius, rx, ry = repulsion_velocity(a, kr, row, nbr_d2, kr, snap_x, snap_y, p)
-        move(a, ax + rx, ay + ry, radius, agent_vmax[i], p)
+            act(i, a, k, kr, row, row, k, agent_vmax[i], snap, p, key, t)
         if p.sequential:
             snap_x[i] = a.x
             snap_y[i] = a.y
             snapshot_sighting(i, a, snap_st, snap_sx, snap_sy)
             distances_from(i, snap_x, snap_y, dist2)
+
+
+# A step allocates nothing, so it runs without numba's reference counting (_nrt=False): with it, every
+# array handed to an inlined phase function was counted up and down once per agent, atomically, which
+# cost about a third of the step (benchmarks/profile_step.py).
+@njit(cache=True, _nrt=False)
+def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
+    """One whole step of one replica; returns (#targets covered, #agents tracking as recorded).
+
+    `nbr[i]` holds agent i's neighbours, nearest first (kept from step to step: the next search's start).
+    The paper's model (none of the options of act_all_with_options) runs a loop of its own, free of their
+    branches: with resort(), 1.07x the step before (README, "The batch simulator").
+    """
+    snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed = work[:8]
+    for j in range(agents.shape[0]):
+        snap_x[j] = agents[j].x
+        snap_y[j] = agents[j].y
+    for i in range(agents.shape[0]):  # the table of squared distances (sequential order updates it per agent)
+        for j in range(agents.shape[0]):
+            dist2[i, j] = squared_distance(snap_x, snap_y, i, j)
+    covered = step_targets(targets, snap_x, snap_y, p, key, t, work[8], work[9], work[10], work[11])
+    tracking = perceive_all(agents, targets, p, t)
+    for j in range(agents.shape[0]):
+        snapshot_sighting(j, agents[j], snap_st, snap_sx, snap_sy)
+    if p.symmetric or p.sequential or p.k_repulsion != 0:
+        act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work)
+        return covered, tracking
+    snap = (snap_x, snap_y, snap_st, snap_sx, snap_sy, nbr_d2)
+    for i in range(agents.shape[0]):
+        a = agents[i]
+        k = agent_k[i]
+        row = nbr[i]
+        nearest_neighbours(i, dist2[i], k, row, nbr_d2, listed)
+        act(i, a, k, k, row, row, k, agent_vmax[i], snap, p, key, t)
     return covered, tracking
 
 
