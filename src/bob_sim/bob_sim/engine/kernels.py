@@ -277,18 +277,19 @@ def nearest_neighbours(i, d2_from_i, k, nbr, nbr_d2, listed):
     d2_from_i[j] is the squared distance from agent i to agent j. nbr[:k] comes in holding any k
     distinct other agents: last step's neighbours, nearly the answer. Sorted by their new distances,
     they are the answer unless some other agent is now nearer than the k-th of them; one branch-free
-    count over all agents tells, and only then are the nearer ones inserted (`listed`, all False
-    between calls, marks the list's members). The result depends only on the distances. A filter
+    count of the agents no farther than the k-th tells, and only then are the nearer ones inserted
+    (`listed`, all False between calls, marks the list's members). The result depends only on the
+    distances. A filter
     on the candidates (a radio range) would be one more condition in the count and the insertion,
     and fewer than k heard would end the list early.
     """
     resort(nbr, nbr_d2, k, d2_from_i)
-    worst, last = nbr_d2[k - 1], nbr[k - 1]
-    nearer = 0  # agents other than i whose (d2, index) is at most that of the k-th: k, unless one came nearer
+    worst = nbr_d2[k - 1]
+    within = 0  # agents other than i no farther than the k-th: k, unless one came nearer or ties it
     for j in range(d2_from_i.shape[0]):
-        d2 = d2_from_i[j]
-        nearer += (j != i) & ((d2 < worst) | ((d2 == worst) & (j <= last)))
-    if nearer > k:  # some agent came nearer: insert each one that is not listed yet
+        within += d2_from_i[j] <= worst
+    within -= d2_from_i[i] <= worst
+    if within > k:  # insert each one not listed yet that is nearer by (d2, index): a tie may not be
         for q in range(k):
             listed[nbr[q]] = True
         for j in range(d2_from_i.shape[0]):
