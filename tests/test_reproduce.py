@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from bob_sim.cli import main
+from bob_sim.commands.reproduce import fresh_cells
 from bob_sim.experiments import figures as registry
 from bob_sim.experiments.figure import FRESH_FIRST, Settings, grid
 from bob_sim.experiments.figures import density, memory, split_k
@@ -99,6 +100,35 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
     capsys.readouterr()
 
 
+def test_more_replicas_on_resume_add_runs_and_keep_the_rows_already_made(tmp_path: Path, tiny_figures, capsys) -> None:
+    out, docs = tmp_path / "runs", tmp_path / "docs"
+    args = ["reproduce", "--figure", "split-k", "--quick", "--workers", "1", "--out", str(out), "--report", str(docs)]
+    assert main(args) == 0
+    before = {(r["point"], r["replica"]): r["xi"] for r in rows(out / "split-k" / "results.jsonl")}
+    fresh_before = rows(out / "split-k" / "fresh" / "results.jsonl")
+    assert main([*args, "--resume", "--replicas", "4"]) == 0
+    after = {(r["point"], r["replica"]): r["xi"] for r in rows(out / "split-k" / "results.jsonl")}
+    assert len(after) == 4 * 4 and {replica for _, replica in after} == {0, 1, 2, 3}
+    assert all(after[key] == xi for key, xi in before.items())  # the first two replicas were not run again
+    fresh_after = rows(out / "split-k" / "fresh" / "results.jsonl")
+    assert fresh_after[: len(fresh_before)] == fresh_before  # an earlier fresh cell stays, even if no longer chosen
+    text = (docs / "REPORT-quick.md").read_text()
+    assert "Mode **quick**: 4 points x 4 replicas (0..3)" in text
+    with (docs / "figures-quick" / "split-k.csv").open() as handle:
+        assert {r["replicas"] for r in csv.DictReader(handle) if r["replicas_of"] == "grid"} == {"4"}
+
+    assert main([*args, "--resume", "--replicas", "3"]) == 2  # fewer than the rows there: refused, rows kept
+    assert "more replicas" in capsys.readouterr().err
+    assert len(rows(out / "split-k" / "results.jsonl")) == 16
+
+
+def test_the_fresh_cells_of_an_earlier_invocation_come_first(tmp_path: Path) -> None:
+    (tmp_path / "sweep.json").write_text(json.dumps({"grid": [{"fleet.k": 4}, {"fleet.k": 6}]}))
+    held_out = [{"fleet.k": 6}, {"fleet.k": 8}]  # more replicas moved an optimum from 4 to 8
+    assert fresh_cells(tmp_path, held_out, resume=True) == [{"fleet.k": 4}, {"fleet.k": 6}, {"fleet.k": 8}]
+    assert fresh_cells(tmp_path, held_out, resume=False) == held_out
+
+
 def test_the_plan_counts_runs_without_running(capsys) -> None:
     assert main(["reproduce", "--figure", "all", "--plan"]) == 0
     lines = capsys.readouterr().out.splitlines()
@@ -108,6 +138,8 @@ def test_the_plan_counts_runs_without_running(capsys) -> None:
     assert table["all"] == [f"{total:,}"]
     assert main(["reproduce", "--figure", "density", "--plan", "--quick"]) == 0
     assert "density                 225                     0         225         25,000" in capsys.readouterr().out
+    assert main(["reproduce", "--figure", "density", "--plan", "--replicas", "10"]) == 0
+    assert "density                 750                     0         750        400,000" in capsys.readouterr().out
 
 
 def test_bad_arguments_exit_2_naming_the_allowed_values(capsys) -> None:
@@ -117,6 +149,8 @@ def test_bad_arguments_exit_2_naming_the_allowed_values(capsys) -> None:
     assert main(["reproduce", "--figure", "memory", "--workers", "0"]) == 2
     assert "--workers=0" in capsys.readouterr().err
     assert main(["reproduce", "--figure", "memory", "--seed", "-1"]) == 2
+    assert main(["reproduce", "--figure", "memory", "--replicas", "1"]) == 2
+    assert "--replicas=1" in capsys.readouterr().err
 
 
 def test_reproduce_through_a_real_scheduler_with_workers_in_separate_processes(

@@ -14,10 +14,10 @@ from pathlib import Path
 
 from bob_interfaces.validation import check_int
 from bob_sim.experiments import figures as registry
-from bob_sim.experiments.figure import FRESH_FIRST, Cell, Data, Figure
+from bob_sim.experiments.figure import FRESH_FIRST, REPLICAS, Cell, Data, Figure
 from bob_sim.experiments.report import RunInfo, Timing, figures_name, section, write_report
 from bob_sim.experiments.statistics import LEVEL
-from bob_sim.experiments.sweep import run_sweep
+from bob_sim.experiments.sweep import MANIFEST, run_sweep
 from bob_sim.scenario.model import MAX_SEED
 from bob_sim.version import code_version
 
@@ -41,6 +41,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="run seed (default: 0)")
     parser.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="an existing Dask scheduler")
     parser.add_argument("--workers", type=int, metavar="W", help="LocalCluster worker processes (default: cores)")
+    parser.add_argument(
+        "--replicas", type=int, metavar="R",
+        help=f"replicas of every grid point (default {REPLICAS}); with --resume, more than before adds replicas",
+    )  # fmt: skip
     parser.add_argument("--resume", action="store_true", help="complete the sweeps already in --out")
     parser.add_argument("--plan", action="store_true", help="print the runs each figure needs, and run nothing")
     parser.set_defaults(handler=handle)
@@ -51,6 +55,9 @@ def handle(args: argparse.Namespace) -> int:
     check_int("--seed", args.seed, 0, MAX_SEED)
     if args.workers is not None:
         check_int("--workers", args.workers, 1)
+    if args.replicas is not None:
+        check_int("--replicas", args.replicas, 2)
+        chosen = [figure.with_replicas(args.replicas) for figure in chosen]
     mode = "quick" if args.quick else "full"
     if args.plan:
         print(plan(chosen, args.quick))
@@ -127,7 +134,7 @@ def reproduce(
     started, load = time.perf_counter(), os.getloadavg()[0]
     ran = 0  # runs made by this invocation
 
-    def sweep(label: str, points: list, replicas: int, where: Path, first_replica: int = 0) -> list[dict]:
+    def sweep(label: str, grid: list[dict], replicas: int, where: Path, first_replica: int = 0) -> list[dict]:
         from tqdm import tqdm
 
         nonlocal ran
@@ -139,18 +146,19 @@ def reproduce(
                 bar.total, bar.n = total, done
                 bar.refresh()
 
-            grid = [figure.overrides(p) for p in points]
             rows = run_sweep(figure.scenario, overrides, grid, replicas, where, address, None, resume, progress,
                              first_replica=first_replica, compact=True)  # fmt: skip
         ran += done_so_far[-1] - done_so_far[0]
         return rows
 
-    rows = sweep(figure.name, list(settings.grid), settings.replicas, directory)
+    rows = sweep(figure.name, [figure.overrides(p) for p in settings.grid], settings.replicas, directory)
     choice = figure.table(rows)
     held_out = list(figure.held_out(choice))
+    fresh_grid = fresh_cells(directory / FRESH, [figure.overrides(p) for p in held_out], resume)
     fresh_rows = (
-        sweep(f"{figure.name} fresh", held_out, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []
+        sweep(f"{figure.name} fresh", fresh_grid, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []
     )
+    fresh_rows = [r for r in fresh_rows if figure.point(*(r[k] for k in figure.keys)) in held_out]
     wall = earlier.get("wall_s", 0.0) + (time.perf_counter() - started if ran else 0.0)  # re-analysis is free
     loads = earlier.get("loads", []) + ([load, os.getloadavg()[0]] if ran else [])
     record.write_text(json.dumps({"wall_s": wall, "loads": loads}) + "\n")
@@ -169,6 +177,14 @@ def reproduce(
     versions = tuple(sorted({r["version"] for r in every}))
     timing = Timing(wall, core_s, len(every), settings.steps, workers, "CPU" if cpu else "wall", tuple(loads), versions)
     return section(figure, mode, found, timing, seed, len(held_out))
+
+
+def fresh_cells(where: Path, held_out: list[dict], resume: bool) -> list[dict]:
+    """The fresh sweep's grid: the cells an earlier invocation ran there first (more replicas of the grid can
+    move an optimum), then the held-out cells not among them."""
+    manifest = where / MANIFEST
+    earlier = json.loads(manifest.read_text())["grid"] if resume and manifest.exists() else []
+    return earlier + [cell for cell in held_out if json.loads(json.dumps(cell)) not in earlier]
 
 
 def write_points(path: Path, figure: Figure, data: Data, steps: int, seed: int) -> None:

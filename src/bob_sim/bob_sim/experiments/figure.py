@@ -13,7 +13,7 @@ which removes the upward bias of taking the best of many noisy cells.
 
 import itertools
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Generic, TypeVar
 
@@ -84,6 +84,10 @@ class Figure(Generic[P, F]):
 
     def settings(self, quick: bool) -> Settings[P]:
         return self.quick if quick else self.full
+
+    def with_replicas(self, replicas: int) -> "Figure[P, F]":
+        """The same figure with `replicas` replicas of every grid point in both modes (bob-sim reproduce --replicas)."""
+        return replace(self, full=replace(self.full, replicas=replicas), quick=replace(self.quick, replicas=replicas))
 
     def overrides(self, point: P) -> dict[str, object]:
         """The configuration overrides of one point."""

@@ -163,12 +163,21 @@ def run_sweep(
 
 
 def _check_manifest(path: Path, manifest: dict, config: dict | None, resume: bool) -> None:
+    """A resumed sweep must be the one in `path`'s directory, or that sweep grown: more replicas, or grid points
+    appended after its own (the rows already there keep their meaning)."""
     record = {**manifest, "config": config, "version": code_version()}
     if resume and path.exists():
-        previous = json.loads(path.read_text())
-        for key in manifest:
-            if previous.get(key) != json.loads(json.dumps(manifest[key])):
-                raise ParameterError("--resume", str(path.parent), f"the same sweep as before ({key} differs)")
+        previous, now = json.loads(path.read_text()), json.loads(json.dumps(manifest))
+        for key in now:
+            was = previous.get(key)
+            grown = (key == "replicas" and isinstance(was, int) and was <= now[key]) or (
+                key == "grid" and isinstance(was, list) and now[key][: len(was)] == was
+            )
+            if was != now[key] and not grown:
+                raise ParameterError(
+                    "--resume", str(path.parent),
+                    f"the same sweep as before, or it with more replicas or points added at the end ({key} differs)",
+                )  # fmt: skip
     elif not resume and (path.parent / ROWS_JSONL).exists() and (path.parent / ROWS_JSONL).stat().st_size:
         raise ParameterError("--out", str(path.parent), "an empty directory, or --resume to complete that sweep")
     path.write_text(json.dumps(record, indent=2) + "\n")
