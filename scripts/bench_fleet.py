@@ -40,6 +40,7 @@ def figures(result: dict) -> dict:
     cost = result.get("cost_ms_per_step", {})
     row = {
         "ok": result["ok"],
+        "failure": result.get("failure"),
         "steps": result["steps"],
         "steps_per_second": result["steps_per_second"],
         "startup_s": result["startup_s"],
@@ -115,7 +116,8 @@ def main() -> None:
                  f"{r['agents_cpu_ms']:.1f}", f"{r['agent_cpu_ms_per_agent_step']:.2f}",
                  f"{r['p95_lateness_ms']:.1f}" if "p95_lateness_ms" in r else "-"]  # fmt: skip
         line = " ".join(f"{c:>{w}}" for c, w in zip(cells, widths, strict=True))
-        print(line + (f"   equals batch: {r['equals_batch']}" if "equals_batch" in r else ""))
+        failed = "" if r["ok"] else f"   FAILED: {r['failure']}"
+        print(line + (f"   equals batch: {r['equals_batch']}" if "equals_batch" in r else "") + failed)
     for r in rows:
         if r["transport"] != "profile":
             continue
