@@ -410,7 +410,7 @@ def snapshot_sighting(j, a, snap_st, snap_sx, snap_sy):
 
 
 @njit(cache=True, inline="always")
-def act(i, a, k, kr, row, heard, n, v_max, snap, p, key, t):
+def act(i, a, kr, row, heard, n, v_max, snap, p, key, t):
     """C and D for agent i: share with heard[:n], attraction, repulsion from its kr nearest (row, whose
     squared distances are in the snapshot's nbr_d2), move."""
     snap_x, snap_y, snap_st, snap_sx, snap_sy, nbr_d2 = snap
@@ -439,10 +439,10 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
             for q in range(kr):
                 nbr_d2[q] = dist2[i, row[q]]
             n = symmetric_neighbours(i, dist2[i], row, nbr, agent_k, k, heard, heard_d2, listed)
-            act(i, a, k, kr, row, heard, n, agent_vmax[i], snap, p, key, t)
+            act(i, a, kr, row, heard, n, agent_vmax[i], snap, p, key, t)
         else:
             nearest_neighbours(i, dist2[i], listed_k(k, p), row, nbr_d2, listed)
-            act(i, a, k, kr, row, row, k, agent_vmax[i], snap, p, key, t)
+            act(i, a, kr, row, row, k, agent_vmax[i], snap, p, key, t)
         if p.sequential:
             snap_x[i] = a.x
             snap_y[i] = a.y
@@ -481,7 +481,7 @@ def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
         k = agent_k[i]
         row = nbr[i]
         nearest_neighbours(i, dist2[i], k, row, nbr_d2, listed)
-        act(i, a, k, k, row, row, k, agent_vmax[i], snap, p, key, t)
+        act(i, a, k, row, row, k, agent_vmax[i], snap, p, key, t)
     return covered, tracking
 
 
