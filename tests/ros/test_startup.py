@@ -22,6 +22,7 @@ def test_every_process_has_its_own_participant_id_and_the_world_a_segment_sized_
     assert len(profiles) == result["processes"] == 3 + 1 + 1 + 1  # bob_0..2, world, metrics, target_0
     ids = sorted(int(p.read_text().split("<participantID>")[1].split("<")[0]) for p in profiles)
     assert ids == list(range(len(profiles)))
+    assert result["startup_respawns"] == [] and result["killed_at_teardown"] == []
     assert profile_xml(0, 2**20) in {p.read_text() for p in profiles}  # the world: id 0, 1 MiB for 3 buoys
 
 
@@ -41,9 +42,11 @@ def test_the_files_of_a_sigkilled_run_are_removed_at_the_next_start_and_no_other
         time.sleep(0.1)
     left = [n for n in files if (shm_files.SHM / n).exists()]
     assert left, "a SIGKILLed fleet left nothing to clean: the test would prove nothing"
-    # Another program's file, and a registered name that another program has since created anew.
+    # Another program's file, and a registered name that another program has since created anew: a
+    # participant's segment, as its name is random (ports 7000 and up are any run's, so the next run's
+    # Fast DDS may itself take over such a port's lock file).
     foreign = shm_files.SHM / f"fastrtps_bobtest{os.getpid()}_el"
-    reused = shm_files.SHM / next(n for n in left if not n.startswith("sem."))
+    reused = shm_files.SHM / next(n for n in left if not n.startswith(("sem.", "fastrtps_port")))
     try:
         foreign.write_text("")
         reused.unlink()
@@ -72,8 +75,28 @@ def test_a_node_with_matched_endpoints_that_hears_nothing_fails_the_start_up(tmp
     result = json.loads((tmp_path / "run" / "run.json").read_text())
     assert status == 1 and result["steps"] == 0
     assert result["failure"] == "not ready in time: bob_1"
+    assert [r["process"] for r in result["startup_respawns"]] == ["bob_1"]  # tried once more, deaf again
     log = (tmp_path / "run" / "logs" / "bob_1.log").read_text()
     assert "Traceback" not in log  # the deaf agent ran: it was the round trip that stopped the run
+
+
+def test_a_process_stalled_at_start_up_is_started_again_once_and_the_run_completes(tmp_path, monkeypatch) -> None:
+    """bob_1's process blocks at its first start; at min(30 s, timeout / 4) = 10 s of start-up, the
+    other nodes ready, bob-fleet kills it and starts it again, and the run completes."""
+
+    def spawn(name: str, command: list[str], *rest):
+        if name == "bob_1":
+            command = [PY, str(Path(__file__).parent / "stall_once.py"), str(tmp_path / "stalled"), *command]
+        return processes.spawn(name, command, *rest)
+
+    monkeypatch.setattr(orchestrator, "spawn", spawn)
+    argv = [*SMALL, "--steps", "20", "--startup-timeout", "40", "--out", str(tmp_path / "run"), "--json"]
+    status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+    result = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert status == 0 and result["ok"] and result["steps"] == 20
+    assert [r["process"] for r in result["startup_respawns"]] == ["bob_1"]
+    assert 10 <= result["startup_respawns"][0]["after_s"] < 40 and result["startup_s"] > 10
+    assert (tmp_path / "run" / "logs" / "bob_1.startup-respawn.log").exists()
 
 
 def test_a_world_stuck_before_it_reports_fails_the_run_instead_of_hanging_it(tmp_path, monkeypatch) -> None:

@@ -9,6 +9,7 @@ from enum import StrEnum
 class Event(StrEnum):
     READY = "ready"  # world: every node is ready; startup_s
     STARTUP_FAILED = "startup_failed"  # world: missing (nodes), unmatched (topics)
+    WAITING = "waiting"  # world, every WAITING_EVERY_S of the start-up: elapsed_s, missing (nodes not ready)
     PROGRESS = "progress"  # world: step, steps_per_second
     DEAD = "dead"  # world: node, step, cause
     REJOINED = "rejoined"  # world: node, step
@@ -18,6 +19,9 @@ class Event(StrEnum):
     RECORDER_READY = "recorder_ready"  # recorder: startup_s, topics
     RECORDER_DONE = "recorder_done"  # recorder: its summary
     VIEW = "view"  # view node: url of the live browser view
+
+
+WAITING_EVERY_S = 2.0
 
 
 def emit(event: Event, **fields: object) -> None:

@@ -40,7 +40,7 @@ from bob_sim.ros.dds_profile import (
 from bob_sim.ros.domain import DomainLease, fleet_environment
 from bob_sim.ros.exits import UNHEARD, ExitLog, process_of
 from bob_sim.ros.fleet_files import node_parameters, write_fleet_inputs
-from bob_sim.ros.processes import SPAWN_GAP_S, Child, default_spawn_gap, respawn, spawn, stop_all
+from bob_sim.ros.processes import SPAWN_GAP_S, Child, default_spawn_gap, kill, respawn, spawn, stop_all
 from bob_sim.ros.settings import WorldSettings, check_fleet
 from bob_sim.scenario import Scenario
 from bob_sim.version import code_version
@@ -52,6 +52,10 @@ DEFAULT_STEPS = 2000
 SOLO_UP_TO = 10
 GROUP_SIZE = 10
 WORLD_REPORT_GRACE_S = 30.0  # beyond the start-up timeout, by which the world must have reported either way
+# A start-up process none of whose nodes is ready after this long (or a quarter of the start-up timeout, if
+# less) while most nodes are is killed and started again, once: seen here, one blocked in Fast DDS on an
+# unborn port, and one that spun but never heard the world's probes; a second start cured both.
+STALLED_AFTER_S = 30.0
 RECORDER_DRAIN_S = 10.0  # how long a completed run waits for the recorder to take the last messages
 
 
@@ -225,6 +229,8 @@ class FleetRun:
         self.dead: list[dict] = []
         self.exit_log = ExitLog()
         self.restarts: list[dict] = []
+        self.startup_respawns: list[dict] = []
+        self.killed: list[str] = []  # processes SIGKILLed at the teardown, SIGTERM not having stopped them
         self.failure: str | None = None
         self.ready = False  # the world reported every node ready
         self.recorder: Child | None = None
@@ -326,6 +332,7 @@ class FleetRun:
                 signal.signal(sig, handler)
             self.finish_children()
             shm_files.clean_stale(own=True)
+            shm_files.clean_unborn_ports()  # and the unborn ports the teardown may have left
             if self.network is not None:
                 self.network.remove()
         result = self.result(time.monotonic() - started, interrupted)
@@ -395,12 +402,30 @@ class FleetRun:
             if attempt > self.args.max_restarts:
                 continue
             self.exit_log.note([child])  # before its replacement hides it
-            self.children[index] = respawn(child, attempt)
+            self.children[index] = respawn(child, f"restart{attempt}")
             step = self.world_progress.get("step", 0)
             self.restarts.append({"process": child.name, "attempt": attempt, "exit_status": child.process.returncode,
                                   "step": step})  # fmt: skip
             if not self.args.json:
                 print(f"bob-fleet: {child.name} exited ({child.process.returncode}); restarted", file=sys.stderr)
+
+    def respawn_stalled(self, elapsed: float, missing: list[str]) -> None:
+        """Kill and start again, once, each process none of whose nodes is ready after STALLED_AFTER_S
+        of start-up while most nodes are (the replacement proves itself to the world the same way)."""
+        nodes = self.scenario.agents + self.scenario.target_count
+        if elapsed < min(STALLED_AFTER_S, self.settings.startup_timeout / 4) or len(missing) > nodes / 2:
+            return
+        done = {r["process"] for r in self.startup_respawns}
+        for index, child in enumerate(self.children):
+            hosted = [topics.buoy_name(i) for i in child.ids] if child.ids else [child.name]
+            if child.name in done or not set(hosted) <= set(missing):
+                continue
+            kill(child)
+            shm_files.clean_unborn_ports()  # a port it was blocked on would block its successor too
+            self.children[index] = respawn(child, "startup-respawn")
+            self.startup_respawns.append({"process": child.name, "after_s": round(elapsed, 1)})
+            if not self.args.json:
+                print(f"bob-fleet: {child.name} not ready after {elapsed:.0f} s; started again", file=sys.stderr)
 
     def handle(self, source: str, line: str | None) -> None:
         """One stdout line of the world or the metrics node (see bob_interfaces.events)."""
@@ -426,6 +451,8 @@ class FleetRun:
             shm_files.register(child.pid for child in self.children)  # a restarted process's files
             if not self.args.json:
                 print(f"bob-fleet: {event['node']} rejoined at step {event['step']}", file=sys.stderr)
+        elif kind is Event.WAITING:
+            self.respawn_stalled(event["elapsed_s"], event["missing"])
         elif kind is Event.STARTUP_FAILED:
             missing = event["missing"] or [f"subscribers of {t}" for t in event["unmatched"]]
             self.failure = f"not ready in time: {', '.join(missing[:10])}" + (" ..." if len(missing) > 10 else "")
@@ -504,9 +531,9 @@ class FleetRun:
                 self.recorder.process.wait(timeout=RECORDER_DRAIN_S)
         shm_files.register(child.pid for child in self.children)  # also a failed start-up's files, for clean_stale
         # The recorder goes last, so it keeps recording until every other node has stopped.
-        killed = stop_all([c for c in self.children if c is not self.recorder]) + stop_all(recorder)
-        if killed and not self.args.json:
-            print(f"bob-fleet: killed after the grace period: {', '.join(killed)}", file=sys.stderr)
+        self.killed = stop_all([c for c in self.children if c is not self.recorder]) + stop_all(recorder)
+        if self.killed and not self.args.json:
+            print(f"bob-fleet: killed after the grace period: {', '.join(self.killed)}", file=sys.stderr)
 
     def result(self, elapsed: float, interrupted: str | None) -> dict:
         # A dead world or metrics node wrote no summary: fall back on the last progress it reported.
@@ -530,6 +557,8 @@ class FleetRun:
             "dead_nodes": self.dead_nodes(world),
             "rejoined_nodes": world.get("rejoined_nodes", []),
             "restarts": self.restarts,
+            "startup_respawns": self.startup_respawns,
+            "killed_at_teardown": self.killed,
             "rejected": {
                 "world": world.get("rejected", {}),
                 "metrics": metrics.get("rejected", {}),

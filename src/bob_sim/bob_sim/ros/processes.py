@@ -80,9 +80,9 @@ def spawn(
     return child
 
 
-def respawn(child: Child, attempt: int) -> Child:
-    """Start a dead child's command again (same environment and ids); its log is `<name>.restart<attempt>.log`."""
-    again = spawn(f"{child.name}.restart{attempt}", child.command, child.env, child.log.parent, None)
+def respawn(child: Child, label: str) -> Child:
+    """Start a dead child's command again (same environment and ids); its log is `<name>.<label>.log`."""
+    again = spawn(f"{child.name}.{label}", child.command, child.env, child.log.parent, None)
     again.name, again.ids = child.name, child.ids
     return again
 
@@ -109,6 +109,12 @@ def stop_all(children: list[Child], grace: float = 8.0) -> list[str]:
             _signal_group(child, signal.SIGKILL)
             child.process.wait()
     return killed
+
+
+def kill(child: Child) -> None:
+    """SIGKILL the child's process group and reap the child."""
+    _signal_group(child, signal.SIGKILL)
+    child.process.wait()
 
 
 def _signal_group(child: Child, sig: int) -> None:

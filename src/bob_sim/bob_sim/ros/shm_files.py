@@ -12,6 +12,9 @@ One kind of file goes whoever left it: an unborn port, a `fastrtps_port<N>` of s
 or mapped. Its creator died between creating the file and sizing it (seen here after fleets torn down
 during start-up), and every participant that later opens port N waits for it forever inside Fast DDS
 (boost's open-or-create spins while the file is empty). It can hold nothing, so no program loses by it.
+Ports 7000 and up are not a domain's: every run's participants share them, so an unborn one left by one
+run's teardown (a process SIGKILLed while it wrote to a peer that had gone) stalls the next run at once.
+bob-fleet removes unborn ports when it starts and again once its own processes are gone.
 """
 
 import contextlib
@@ -27,7 +30,7 @@ SHM = Path("/dev/shm")
 REGISTRY_DIR = Path(tempfile.gettempdir()) / "bob-fleet-shm"
 LOCK = re.compile(r"fastrtps_(\w+?)_(el|sl)")
 PORT = re.compile(r"fastrtps_port\d+")
-UNBORN_AGE_S = 10.0  # an empty port younger than this may still be being created
+UNBORN_AGE_S = 1.0  # an empty port this young may be in creation (its creator holds it open, but be safe)
 
 
 def start_time(pid: int) -> int | None:
@@ -146,6 +149,9 @@ def clean_unborn_ports(min_age_s: float = UNBORN_AGE_S) -> list[str]:
                 unborn.append(entry.name)
     used = in_use() if unborn else set()  # the scan of every process only when there is something to remove
     for port in unborn:
+        with contextlib.suppress(OSError):
+            if (SHM / port).stat().st_size:  # sized since the scan: born after all
+                continue
         for name in (port, f"sem.{port}_mutex"):
             with contextlib.suppress(OSError):
                 if name not in used and (SHM / name).exists():

@@ -29,7 +29,7 @@ from std_msgs.msg import Float64MultiArray, UInt32MultiArray
 
 from bob_interfaces import messages, spinning, topics
 from bob_interfaces.diagnostics import DiagnosticsTopic
-from bob_interfaces.events import Event, emit
+from bob_interfaces.events import WAITING_EVERY_S, Event, emit
 from bob_interfaces.params import params_of
 from bob_interfaces.randomness import run_key
 from bob_interfaces.ros_params import declare
@@ -65,6 +65,7 @@ class WorldNode(Node):
         self.ticks, self.tick_origin = 0, 0.0
         self.finished = False
         self.startup_problem: dict[str, list[str]] = {}
+        self.waiting_told = now  # when the start-up's last WAITING event went out
         self.cost = StepCost()
         self._make_endpoints()
         self.handshake = Handshake(self.barrier, self.clock, self.agent_pubs, self.target_pubs)
@@ -278,6 +279,9 @@ class WorldNode(Node):
             self.startup_problem = {"startup_missing": self.barrier.not_ready(), "startup_unmatched": self._unmatched()}
             emit(Event.STARTUP_FAILED, missing=self.barrier.not_ready(), unmatched=self._unmatched())
             self.finish(ok=False)
+        elif now - self.waiting_told >= WAITING_EVERY_S:
+            self.waiting_told = now
+            emit(Event.WAITING, elapsed_s=now - self.record.started, missing=self.barrier.not_ready())
 
     def finish(self, ok: bool = True) -> None:
         if self.finished:
