@@ -30,3 +30,21 @@ def test_only_old_empty_ports_that_no_one_holds_are_removed_with_their_mutex() -
             held.close()
         for path in [*paths.values(), mutex]:
             path.unlink(missing_ok=True)
+
+
+def test_a_process_holding_an_old_empty_port_is_blocked_on_it_and_not_on_a_young_or_sized_one() -> None:
+    base = 65000 + os.getpid() % 500
+    paths = [shm_files.SHM / f"fastrtps_port{base + k}" for k in range(3)]
+    old = time.time() - 3600
+    try:
+        for path, content in zip(paths, (b"", b"", b"x" * 64), strict=True):
+            path.write_bytes(content)
+        os.utime(paths[0], (old, old))
+        os.utime(paths[2], (old, old))
+        for path, expected in zip(paths, (paths[0].name, None, None), strict=True):
+            with open(path, "rb"):
+                assert shm_files.blocked_port(os.getpid()) == expected
+        assert shm_files.blocked_port(os.getpid()) is None  # holding nothing
+    finally:
+        for path in paths:
+            path.unlink(missing_ok=True)

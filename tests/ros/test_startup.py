@@ -94,9 +94,35 @@ def test_a_process_stalled_at_start_up_is_started_again_once_and_the_run_complet
     status, _ = run_fleet_as(orchestrator.FleetRun, argv)
     result = json.loads((tmp_path / "run" / "run.json").read_text())
     assert status == 0 and result["ok"] and result["steps"] == 20
-    assert [r["process"] for r in result["startup_respawns"]] == ["bob_1"]
+    assert [(r["process"], r["reason"]) for r in result["startup_respawns"]] == [("bob_1", "not ready")]
     assert 10 <= result["startup_respawns"][0]["after_s"] < 40 and result["startup_s"] > 10
     assert (tmp_path / "run" / "logs" / "bob_1.startup-respawn.log").exists()
+
+
+def test_processes_waiting_for_an_unborn_port_are_started_again_and_the_port_removed(tmp_path, monkeypatch) -> None:
+    """The metrics process and bob_1's hold an empty port file open, as participants do that wait inside
+    Fast DDS for a port whose creator died: both are killed within seconds (not after the 10 s of the
+    not-ready rule), the port is removed, and the run completes."""
+    port = shm_files.SHM / f"fastrtps_port{60000 + os.getpid() % 5000}"
+
+    def spawn(name: str, command: list[str], *rest):
+        if name in ("bob_1", "metrics"):
+            stall = [str(Path(__file__).parent / "stall_once.py"), str(tmp_path / name), "--holding", str(port)]
+            command = [PY, *stall, *command]
+        return processes.spawn(name, command, *rest)
+
+    monkeypatch.setattr(orchestrator, "spawn", spawn)
+    argv = [*SMALL, "--steps", "20", "--startup-timeout", "40", "--out", str(tmp_path / "run"), "--json"]
+    try:
+        status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+        assert not port.exists()
+    finally:
+        port.unlink(missing_ok=True)
+    result = json.loads((tmp_path / "run" / "run.json").read_text())
+    assert status == 0 and result["ok"] and result["steps"] == 20
+    respawns = result["startup_respawns"]
+    assert sorted(r["process"] for r in respawns) == ["bob_1", "metrics"]
+    assert {r["reason"] for r in respawns} == {"blocked on an unborn port"} and max(r["after_s"] for r in respawns) < 10
 
 
 def test_a_world_stuck_before_it_reports_fails_the_run_instead_of_hanging_it(tmp_path, monkeypatch) -> None:

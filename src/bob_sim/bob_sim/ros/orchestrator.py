@@ -229,7 +229,8 @@ class FleetRun:
         self.dead: list[dict] = []
         self.exit_log = ExitLog()
         self.restarts: list[dict] = []
-        self.startup_respawns: list[dict] = []
+        self.startup_respawns: list[dict] = []  # processes killed and started again at start-up
+        self.started = time.monotonic()
         self.killed: list[str] = []  # processes SIGKILLed at the teardown, SIGTERM not having stopped them
         self.failure: str | None = None
         self.ready = False  # the world reported every node ready
@@ -314,7 +315,7 @@ class FleetRun:
 
         for sig in previous:
             signal.signal(sig, on_signal)
-        started = time.monotonic()
+        self.started = started = time.monotonic()
         interrupted = None
         self.shm_cleaned = shm_files.clean_stale() + shm_files.clean_unborn_ports()  # what dead runs left
         self.namespaces_cleaned = netns.clean_stale()  # and the namespaces of dead --hosts netns runs
@@ -346,9 +347,13 @@ class FleetRun:
         return 0 if result["ok"] else 1
 
     def monitor(self) -> None:
-        world, metrics = self.world, self.metrics
         last_line, report_by = 0.0, time.monotonic() + self.settings.startup_timeout + WORLD_REPORT_GRACE_S
+        last_unblock = 0.0
         while True:
+            if not self.ready and time.monotonic() - last_unblock > 1.0:
+                last_unblock = time.monotonic()
+                self.respawn_blocked()
+            world, metrics = self.world, self.metrics
             self.exit_log.note(self.children)
             try:
                 name, line = self.events.get(timeout=0.2)
@@ -409,23 +414,50 @@ class FleetRun:
             if not self.args.json:
                 print(f"bob-fleet: {child.name} exited ({child.process.returncode}); restarted", file=sys.stderr)
 
+    def respawn_blocked(self) -> None:
+        """Kill every process waiting for an unborn port (whose creator died before sizing it), remove the
+        port, and start the processes again, once each; several wait for one port when it is the lowest
+        free one of the ports from 7000 up that every run's participants share."""
+        blocked = [c for c in self.children if shm_files.blocked_port(c.pid) and c.name not in self.respawned()]
+        if not blocked:
+            return
+        for child in blocked:
+            kill(child)
+        shm_files.clean_unborn_ports()
+        for child in blocked:
+            self.replace(child, "blocked on an unborn port")
+
+    def respawned(self) -> set[str]:
+        return {r["process"] for r in self.startup_respawns}
+
+    def replace(self, child: Child, reason: str) -> None:
+        """Start a killed start-up process again in its place, and note it."""
+        again = respawn(child, "startup-respawn", self.events)
+        self.children[self.children.index(child)] = again
+        if child is self.world:
+            self.world = again
+        elif child is self.metrics:
+            self.metrics = again
+        elif child is self.recorder:
+            self.recorder = again
+        elapsed = time.monotonic() - self.started
+        self.startup_respawns.append({"process": child.name, "after_s": round(elapsed, 1), "reason": reason})
+        if not self.args.json:
+            print(f"bob-fleet: {child.name} {reason} after {elapsed:.0f} s; started again", file=sys.stderr)
+
     def respawn_stalled(self, elapsed: float, missing: list[str]) -> None:
         """Kill and start again, once, each process none of whose nodes is ready after STALLED_AFTER_S
         of start-up while most nodes are (the replacement proves itself to the world the same way)."""
         nodes = self.scenario.agents + self.scenario.target_count
         if elapsed < min(STALLED_AFTER_S, self.settings.startup_timeout / 4) or len(missing) > nodes / 2:
             return
-        done = {r["process"] for r in self.startup_respawns}
-        for index, child in enumerate(self.children):
+        done = self.respawned()
+        for child in list(self.children):
             hosted = [topics.buoy_name(i) for i in child.ids] if child.ids else [child.name]
             if child.name in done or not set(hosted) <= set(missing):
                 continue
             kill(child)
-            shm_files.clean_unborn_ports()  # a port it was blocked on would block its successor too
-            self.children[index] = respawn(child, "startup-respawn")
-            self.startup_respawns.append({"process": child.name, "after_s": round(elapsed, 1)})
-            if not self.args.json:
-                print(f"bob-fleet: {child.name} not ready after {elapsed:.0f} s; started again", file=sys.stderr)
+            self.replace(child, "not ready")
 
     def handle(self, source: str, line: str | None) -> None:
         """One stdout line of the world or the metrics node (see bob_interfaces.events)."""

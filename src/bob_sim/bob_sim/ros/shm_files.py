@@ -31,6 +31,7 @@ REGISTRY_DIR = Path(tempfile.gettempdir()) / "bob-fleet-shm"
 LOCK = re.compile(r"fastrtps_(\w+?)_(el|sl)")
 PORT = re.compile(r"fastrtps_port\d+")
 UNBORN_AGE_S = 1.0  # an empty port this young may be in creation (its creator holds it open, but be safe)
+BLOCKED_AFTER_S = 3.0  # a process holding an empty port this old open is not creating it: it waits for it
 
 
 def start_time(pid: int) -> int | None:
@@ -84,6 +85,21 @@ def in_use() -> set[str]:
                     if target.startswith(prefix):
                         used.add(target.removeprefix(prefix))
     return used
+
+
+def blocked_port(pid: int, min_age_s: float = BLOCKED_AFTER_S) -> str | None:
+    """The unborn port process `pid` holds open (a port of size 0 older than `min_age_s`): a participant
+    waiting inside Fast DDS for a file whose creator died, for ever; None if it holds none."""
+    now = time.time()
+    with contextlib.suppress(OSError):
+        for fd in os.scandir(f"/proc/{pid}/fd"):
+            with contextlib.suppress(OSError):
+                target = Path(os.readlink(fd.path))
+                if target.parent == SHM and PORT.fullmatch(target.name):
+                    info = target.stat()
+                    if info.st_size == 0 and now - info.st_mtime > min_age_s:
+                        return target.name
+    return None
 
 
 def register(pids: Iterable[int], registry_dir: Path = REGISTRY_DIR) -> Path:
