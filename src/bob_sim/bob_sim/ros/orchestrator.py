@@ -53,8 +53,8 @@ SOLO_UP_TO = 10
 GROUP_SIZE = 10
 WORLD_REPORT_GRACE_S = 30.0  # beyond the start-up timeout, by which the world must have reported either way
 # A start-up process none of whose nodes is ready after this long (or a quarter of the start-up timeout, if
-# less) while most nodes are is killed and started again, once: seen here, one blocked in Fast DDS on an
-# unborn port, and one that spun but never heard the world's probes; a second start cured both.
+# less) while most nodes are is killed and started again, once: seen here, an agent host that spun but never
+# heard the world's probes. (A process waiting for an unborn port is started again sooner: respawn_blocked.)
 STALLED_AFTER_S = 30.0
 RECORDER_DRAIN_S = 10.0  # how long a completed run waits for the recorder to take the last messages
 
@@ -315,7 +315,7 @@ class FleetRun:
 
         for sig in previous:
             signal.signal(sig, on_signal)
-        self.started = started = time.monotonic()
+        self.started = time.monotonic()
         interrupted = None
         self.shm_cleaned = shm_files.clean_stale() + shm_files.clean_unborn_ports()  # what dead runs left
         self.namespaces_cleaned = netns.clean_stale()  # and the namespaces of dead --hosts netns runs
@@ -336,7 +336,7 @@ class FleetRun:
             shm_files.clean_unborn_ports()  # and the unborn ports the teardown may have left
             if self.network is not None:
                 self.network.remove()
-        result = self.result(time.monotonic() - started, interrupted)
+        result = self.result(time.monotonic() - self.started, interrupted)
         (self.dir / "run.json").write_text(json.dumps(result, indent=2) + "\n")
         if self.args.json:
             print(json.dumps({k: v for k, v in result.items() if k != "series"}))
@@ -418,7 +418,8 @@ class FleetRun:
         """Kill every process waiting for an unborn port (whose creator died before sizing it), remove the
         port, and start the processes again, once each; several wait for one port when it is the lowest
         free one of the ports from 7000 up that every run's participants share."""
-        blocked = [c for c in self.children if shm_files.blocked_port(c.pid) and c.name not in self.respawned()]
+        done = self.respawned()
+        blocked = [c for c in self.children if c.name not in done and shm_files.blocked_port(c.pid)]
         if not blocked:
             return
         for child in blocked:
