@@ -101,3 +101,23 @@ def test_namespaced_runs_share_a_domain_with_disjoint_participant_ids() -> None:
     alone = DomainLease(SHARED_DOMAIN)  # every shared lease released: the domain is free
     assert alone.participant_ids(3, 120) == [0, 1, 2]
     alone.release()
+
+
+def test_a_process_started_again_gets_a_spare_participant_id_from_the_top() -> None:
+    first, second = DomainLease(SHARED_DOMAIN, "/fleet_a"), DomainLease(SHARED_DOMAIN, "/fleet_b")
+    try:
+        assert first.participant_ids(3, 10) == [0, 1, 2]
+        assert [first.spare_participant_id(10), second.spare_participant_id(10)] == [9, 8]
+        assert second.participant_ids(5, 10) == [3, 4, 5, 6, 7]  # 8 and 9 spare ids of the two runs
+        assert second.spare_participant_id(10) is None
+    finally:
+        first.release()
+        second.release()
+    alone = DomainLease(SHARED_DOMAIN)
+    try:
+        assert alone.participant_ids(3, 5) == [0, 1, 2]
+        assert [alone.spare_participant_id(5), alone.spare_participant_id(5), alone.spare_participant_id(5)] == [
+            4, 3, None
+        ]  # fmt: skip
+    finally:
+        alone.release()

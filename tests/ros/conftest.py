@@ -98,7 +98,9 @@ def run_fleet_as(fleet_class: type, argv: list[str], **kwargs) -> tuple[int, obj
     fleet_options.check_options(args)
     lease = orchestrator.DomainLease()
     try:
-        fleet = fleet_class(orchestrator.scenario_from(args), args, lease.domain_id, **kwargs)
+        scenario = orchestrator.scenario_from(args)
+        ids = lease.participant_ids(len(orchestrator.process_names(scenario, args)), orchestrator.MAX_PARTICIPANTS)
+        fleet = fleet_class(scenario, args, lease.domain_id, ids, lease, **kwargs)
         return fleet.run(), fleet
     finally:
         lease.release()

@@ -76,6 +76,9 @@ def test_a_node_with_matched_endpoints_that_hears_nothing_fails_the_start_up(tmp
     assert status == 1 and result["steps"] == 0
     assert result["failure"] == "not ready in time: bob_1"
     assert [r["process"] for r in result["startup_respawns"]] == ["bob_1"]  # tried once more, deaf again
+    shm = json.loads((tmp_path / "run" / "startup-shm.json").read_text())  # the failed start-up's evidence
+    assert any(n.startswith("fastrtps_port") for n in shm["held_open"]["bob_1"])
+    assert set(shm["held_open"]["world"]) <= set(shm["files"]) and len(shm["held_open"]) == 6
     log = (tmp_path / "run" / "logs" / "bob_1.log").read_text()
     assert "Traceback" not in log  # the deaf agent ran: it was the round trip that stopped the run
 
@@ -97,6 +100,11 @@ def test_a_process_stalled_at_start_up_is_started_again_once_and_the_run_complet
     assert [(r["process"], r["reason"]) for r in result["startup_respawns"]] == [("bob_1", "not ready")]
     assert 10 <= result["startup_respawns"][0]["after_s"] < 40 and result["startup_s"] > 10
     assert (tmp_path / "run" / "logs" / "bob_1.startup-respawn.log").exists()
+    # Started again with a participant id no process of the run had: the highest one, far from the ports
+    # of its first id (0..5 are the run's six processes).
+    profile = (tmp_path / "run" / "dds" / "bob_1.xml").read_text()
+    assert result["startup_respawns"][0]["participant"] == orchestrator.MAX_PARTICIPANTS - 1
+    assert f"<participantID>{orchestrator.MAX_PARTICIPANTS - 1}<" in profile
 
 
 def test_processes_waiting_for_an_unborn_port_are_started_again_and_the_port_removed(tmp_path, monkeypatch) -> None:

@@ -24,6 +24,7 @@ class DomainLease:
     def __init__(self, wanted: int | None = None, namespace: str = "") -> None:
         LOCK_DIR.mkdir(exist_ok=True)
         self._handles: list = []
+        self._participants: set[int] = set()  # the participant ids given to the run
         self.shared = bool(namespace) and wanted is not None
         if wanted is not None:
             if wanted not in range(0, 233):
@@ -73,13 +74,11 @@ class DomainLease:
     def participant_ids(self, count: int, limit: int) -> list[int]:
         """`count` DDS participant ids below `limit` for the run's processes: 0..count-1 on a domain of
         its own; on a shared domain, the lowest ones no other run holds (leased until `release`)."""
-        if not self.shared:
-            return list(range(count))
         ids: list[int] = []
         for participant in range(limit):
             if len(ids) == count:
                 break
-            if self._lock(f"{self.domain_id}.participant{participant}.lock", fcntl.LOCK_EX):
+            if self._take(participant):
                 ids.append(participant)
         if len(ids) < count:
             self.release()
@@ -89,10 +88,25 @@ class DomainLease:
             )  # fmt: skip
         return ids
 
+    def spare_participant_id(self, limit: int) -> int | None:
+        """One more participant id below `limit`, for a process started again: the highest one not yet
+        the run's nor another run's (watchers probe for ids, and other runs lease them, from the lowest
+        up); None if none is left."""
+        return next((p for p in reversed(range(limit)) if self._take(p)), None)
+
+    def _take(self, participant: int) -> bool:
+        """Take `participant` for the run unless it is the run's already or (on a shared domain) leased."""
+        if participant in self._participants:
+            return False
+        if self.shared and not self._lock(f"{self.domain_id}.participant{participant}.lock", fcntl.LOCK_EX):
+            return False
+        self._participants.add(participant)
+        return True
+
     def release(self) -> None:
         for handle in self._handles:
             handle.close()
-        self._handles = []
+        self._handles, self._participants = [], set()
 
 
 def fleet_environment(domain_id: int) -> dict[str, str]:

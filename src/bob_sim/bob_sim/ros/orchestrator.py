@@ -143,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"bob-fleet: error: {error}", file=sys.stderr)
         return 2
     try:
-        return FleetRun(scenario, args, lease.domain_id, participants).run()
+        return FleetRun(scenario, args, lease.domain_id, participants, lease).run()
     finally:
         lease.release()
 
@@ -211,10 +211,16 @@ def spawn_gap(args: argparse.Namespace) -> float:
 
 class FleetRun:
     def __init__(
-        self, scenario: Scenario, args: argparse.Namespace, domain_id: int, participants: list[int] | None = None
+        self,
+        scenario: Scenario,
+        args: argparse.Namespace,
+        domain_id: int,
+        participants: list[int] | None = None,
+        lease: DomainLease | None = None,
     ) -> None:
-        """`participants`: the DDS participant id of each process, in spawn order (default 0, 1, ...)."""
-        self.scenario, self.args, self.domain_id = scenario, args, domain_id
+        """`participants`: the DDS participant id of each process, in spawn order (default 0, 1, ...);
+        `lease`: the domain's lease, which gives a process started again a fresh id (without it, its own)."""
+        self.scenario, self.args, self.domain_id, self.lease = scenario, args, domain_id, lease
         self.fleet = topics.fleet_namespace(args.namespace)
         self.settings = options_checked(args)
         stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
@@ -432,8 +438,8 @@ class FleetRun:
         return {r["process"] for r in self.startup_respawns}
 
     def replace(self, child: Child, reason: str) -> None:
-        """Start a killed start-up process again in its place, and note it."""
-        again = respawn(child, "startup-respawn", self.events)
+        """Start a killed start-up process again in its place, with a fresh participant id, and note it."""
+        again = respawn(child, "startup-respawn", self.events, self.fresh_environment(child))
         self.children[self.children.index(child)] = again
         if child is self.world:
             self.world = again
@@ -442,9 +448,24 @@ class FleetRun:
         elif child is self.recorder:
             self.recorder = again
         elapsed = time.monotonic() - self.started
-        self.startup_respawns.append({"process": child.name, "after_s": round(elapsed, 1), "reason": reason})
+        participant = self.participant_ids[child.name]
+        self.startup_respawns.append(
+            {"process": child.name, "after_s": round(elapsed, 1), "reason": reason, "participant": participant}
+        )
         if not self.args.json:
             print(f"bob-fleet: {child.name} {reason} after {elapsed:.0f} s; started again", file=sys.stderr)
+
+    def fresh_environment(self, child: Child) -> dict[str, str] | None:
+        """The environment of a process started again: its profile with a participant id no process of the
+        run has had (whatever stalled it may lie in the shared-memory ports of its old id); None (its old
+        environment) where ids are probed, or peers know it by its id (--hosts netns), or none is left."""
+        if self.lease is None or self.args.transport == "builtin-shm" or self.network is not None:
+            return None
+        participant = self.lease.spare_participant_id(MAX_PARTICIPANTS)
+        if participant is None:
+            return None
+        self.participant_ids[child.name] = participant
+        return self.env_for(child.name, len(child.ids))
 
     def respawn_stalled(self, elapsed: float, missing: list[str]) -> None:
         """Kill and start again, once, each process none of whose nodes is ready after STALLED_AFTER_S
@@ -563,6 +584,9 @@ class FleetRun:
             with contextlib.suppress(subprocess.TimeoutExpired):
                 self.recorder.process.wait(timeout=RECORDER_DRAIN_S)
         shm_files.register(child.pid for child in self.children)  # also a failed start-up's files, for clean_stale
+        if not self.ready:  # evidence of what a failed start-up waited for, before the teardown changes it
+            pids = {child.name: child.pid for child in self.children}
+            (self.dir / "startup-shm.json").write_text(json.dumps(shm_files.snapshot(pids), indent=1) + "\n")
         # The recorder goes last, so it keeps recording until every other node has stopped.
         self.killed = stop_all([c for c in self.children if c is not self.recorder]) + stop_all(recorder)
         if self.killed and not self.args.json:

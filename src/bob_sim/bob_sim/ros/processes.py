@@ -80,11 +80,11 @@ def spawn(
     return child
 
 
-def respawn(child: Child, label: str, events: queue.Queue | None = None) -> Child:
-    """Start a dead child's command again (same environment and ids; its stdout to `events` if it was
-    piped before); its log is `<name>.<label>.log`."""
+def respawn(child: Child, label: str, events: queue.Queue | None = None, env: dict[str, str] | None = None) -> Child:
+    """Start a dead child's command again (same ids, same environment unless `env`; its stdout to
+    `events` if it was piped before); its log is `<name>.<label>.log`."""
     piped = events if child.process.stdout is not None else None
-    again = spawn(f"{child.name}.{label}", child.command, child.env, child.log.parent, piped)
+    again = spawn(f"{child.name}.{label}", child.command, env or child.env, child.log.parent, piped)
     again.name, again.ids = child.name, child.ids
     return again
 

@@ -49,19 +49,28 @@ def alive(pid: int, started: int) -> bool:
     return start_time(pid) == started
 
 
-def owned(pid: int) -> set[str]:
-    """The Fast DDS files in /dev/shm process `pid` owns: those whose lock file it holds open."""
-    names: set[str] = set()
+def open_files(pid: int) -> list[Path]:
+    """The /dev/shm files process `pid` has open (none if there is no such process)."""
+    found: list[Path] = []
     with contextlib.suppress(OSError):
         for fd in os.scandir(f"/proc/{pid}/fd"):
             with contextlib.suppress(OSError):
-                target = os.readlink(fd.path)
-                match = LOCK.fullmatch(target.removeprefix(f"{SHM}/"))
-                if target.startswith(f"{SHM}/") and match:
-                    base = f"fastrtps_{match.group(1)}"
-                    names |= {base, match.group(0)}
-                    if base.startswith("fastrtps_port"):
-                        names.add(f"sem.{base}_mutex")
+                target = Path(os.readlink(fd.path))
+                if target.parent == SHM:
+                    found.append(target)
+    return found
+
+
+def owned(pid: int) -> set[str]:
+    """The Fast DDS files in /dev/shm process `pid` owns: those whose lock file it holds open."""
+    names: set[str] = set()
+    for target in open_files(pid):
+        match = LOCK.fullmatch(target.name)
+        if match:
+            base = f"fastrtps_{match.group(1)}"
+            names |= {base, match.group(0)}
+            if base.startswith("fastrtps_port"):
+                names.add(f"sem.{base}_mutex")
     return names
 
 
@@ -78,12 +87,7 @@ def in_use() -> set[str]:
                 path = parts[5] if len(parts) == 6 else ""
                 if path.startswith(prefix):
                     used.add(path.removeprefix(prefix).removesuffix(" (deleted)"))
-        with contextlib.suppress(OSError):
-            for fd in os.scandir(proc / "fd"):
-                with contextlib.suppress(OSError):
-                    target = os.readlink(fd.path)
-                    if target.startswith(prefix):
-                        used.add(target.removeprefix(prefix))
+        used |= {target.name for target in open_files(int(proc.name))}
     return used
 
 
@@ -91,15 +95,26 @@ def blocked_port(pid: int, min_age_s: float = BLOCKED_AFTER_S) -> str | None:
     """The unborn port process `pid` holds open (a port of size 0 older than `min_age_s`): a participant
     waiting inside Fast DDS for a file whose creator died, for ever; None if it holds none."""
     now = time.time()
-    with contextlib.suppress(OSError):
-        for fd in os.scandir(f"/proc/{pid}/fd"):
-            with contextlib.suppress(OSError):
-                target = Path(os.readlink(fd.path))
-                if target.parent == SHM and PORT.fullmatch(target.name):
-                    info = target.stat()
-                    if info.st_size == 0 and now - info.st_mtime > min_age_s:
-                        return target.name
+    for target in open_files(pid):
+        with contextlib.suppress(OSError):
+            if PORT.fullmatch(target.name):
+                info = target.stat()
+                if info.st_size == 0 and now - info.st_mtime > min_age_s:
+                    return target.name
     return None
+
+
+def snapshot(pids: dict[str, int]) -> dict:
+    """Fast DDS's files in /dev/shm (size, seconds since modified) and those each named process holds
+    open: the evidence of a start-up that failed."""
+    now, files = time.time(), {}
+    for entry in os.scandir(SHM):
+        with contextlib.suppress(OSError):
+            if "fastrtps" in entry.name:
+                info = entry.stat()
+                files[entry.name] = {"bytes": info.st_size, "age_s": round(now - info.st_mtime, 1)}
+    held = {name: sorted(target.name for target in open_files(pid)) for name, pid in pids.items()}
+    return {"files": files, "held_open": held}
 
 
 def register(pids: Iterable[int], registry_dir: Path = REGISTRY_DIR) -> Path:
