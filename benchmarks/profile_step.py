@@ -50,7 +50,7 @@ def overhead(reps):
     return least
 
 
-@njit(_nrt=False)  # as kernels.step_replica
+@njit(_nrt=False, error_model="numpy")  # as kernels.step_replica (bob_sim.engine.compiled)
 def profiled_steps(agents, targets, nbr, agent_k, agent_vmax, p, key, t0, steps, work, spent):
     """`kernels.step_replica` for steps t0+1 .. t0+steps, adding each phase's cycles into `spent`."""
     snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed, contact, tx0, ty0, near = work[:12]

@@ -1,9 +1,9 @@
 """Compiled mirror of `bob_interfaces.randomness`: the same numbers from inside numba kernels."""
 
 import numpy as np
-from numba import njit
 
 from bob_interfaces.randomness import GOLDEN, MASK64, StreamKind
+from bob_sim.engine.compiled import compiled
 
 _G1 = np.uint64(GOLDEN)
 _G2 = np.uint64((2 * GOLDEN) & MASK64)
@@ -23,19 +23,19 @@ LINK = np.uint64(int(StreamKind.LINK))
 AGENT_NOISE = np.uint64(int(StreamKind.AGENT_NOISE))
 
 
-@njit(cache=True)
+@compiled()
 def mix64(z: np.uint64) -> np.uint64:
     z = (z ^ (z >> _S30)) * _MUL1
     z = (z ^ (z >> _S27)) * _MUL2
     return z ^ (z >> _S31)
 
 
-@njit(cache=True)
+@compiled()
 def stream_id(kind: np.uint64, index: int) -> np.uint64:
     return (kind << _S32) | np.uint64(index)
 
 
-@njit(cache=True)
+@compiled()
 def uniform(key: np.uint64, stream: np.uint64, step: int, draw: int) -> float:
     """U[0, 1) for draw `draw` of `stream` at `step` (arguments cast so int64 never mixes in)."""
     h = mix64(np.uint64(key) ^ mix64(np.uint64(stream) + _G1))

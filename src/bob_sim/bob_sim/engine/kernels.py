@@ -11,9 +11,10 @@ phases of a step.
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from bob_interfaces import geometry
+from bob_sim.engine.compiled import compiled
 from bob_sim.engine.jit_random import AGENT, TARGET, stream_id, uniform
 from bob_target import policy
 from bob_target.policy import PER_RADIAN
@@ -56,15 +57,15 @@ NO_SIGHTING = -1  # the snapshot's sighting time of an agent without one (real t
 UNROLLED_EXPONENT = 6.0  # the model's d: repulsion passes it as a constant, so power() compiles to 3 products
 
 # The pure model's scalar helpers, compiled as written (power is inlined where it is called).
-power = njit(cache=True, inline="always")(geometry.power)
-repulsion_strength = njit(cache=True)(geometry.repulsion_strength)
-cap_speed = njit(cache=True)(geometry.cap_speed)
-heading_velocity = njit(cache=True)(policy.heading_velocity)
-reflect = njit(cache=True)(policy.reflect)
-uniform_point = njit(cache=True)(policy.uniform_point)
+power = compiled(inline="always")(geometry.power)
+repulsion_strength = compiled()(geometry.repulsion_strength)
+cap_speed = compiled()(geometry.cap_speed)
+heading_velocity = compiled()(policy.heading_velocity)
+reflect = compiled()(policy.reflect)
+uniform_point = compiled()(policy.uniform_point)
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def _repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d2):
     vx = vy = 0.0
     for q in range(count):
@@ -78,7 +79,7 @@ def _repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_
     return vx, vy
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d2=None):
     """geometry.repulsion from the sources (src_x[j], src_y[j]) for j in index[:count], in that order.
 
@@ -92,13 +93,13 @@ def repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d
 # ---- targets (bob_target.policy) ----
 
 
-@njit(cache=True)
+@compiled()
 def set_heading(o, heading, speed):
     o.heading = heading
     o.vx, o.vy = heading_velocity(heading, speed)
 
 
-@njit(cache=True)
+@compiled()
 def steer_to_waypoint(o, p, key, m, t):
     dx = o.wx - o.x
     dy = o.wy - o.y
@@ -111,7 +112,7 @@ def steer_to_waypoint(o, p, key, m, t):
     set_heading(o, math.atan2(o.wy - o.y, o.wx - o.x) * PER_RADIAN, p.speed)
 
 
-@njit(cache=True)
+@compiled()
 def flee(o, src_x, src_y, index, count, p):
     strength = repulsion_strength(p.t_radius, count)
     vx, vy = repulsion(o.x, o.y, src_x, src_y, index, count, strength, p.t_exponent, p.t_eps)
@@ -120,7 +121,7 @@ def flee(o, src_x, src_y, index, count, p):
     o.encounters += 1
 
 
-@njit(cache=True)
+@compiled()
 def target_decide(o, m, agent_x, agent_y, contact, n_contacts, tx0, ty0, near, p, key, t):
     """Rules 1-4 for target m; contacts are agent_x/y[contact[:n_contacts]], tx0/ty0 all start positions."""
     if p.policy == WAYPOINT:
@@ -156,7 +157,7 @@ def target_decide(o, m, agent_x, agent_y, contact, n_contacts, tx0, ty0, near, p
 # ---- one step of one replica (bob_sim.engine.reference.ReferenceWorld.step) ----
 
 
-@njit(cache=True)
+@compiled()
 def step_targets(targets, snap_x, snap_y, p, key, t, contact, tx0, ty0, near):
     """Phase A: coverage from the agents' start positions (snap), then each target's policy. Returns #covered."""
     rho2 = p.rho * p.rho
@@ -180,7 +181,7 @@ def step_targets(targets, snap_x, snap_y, p, key, t, contact, tx0, ty0, near):
     return covered
 
 
-@njit(cache=True)
+@compiled()
 def perceive_all(agents, targets, p, t):
     """Phase B: count recorded modes, adopt the nearest detected target, expire memory."""
     rho2 = p.rho * p.rho
@@ -215,7 +216,7 @@ def perceive_all(agents, targets, p, t):
     return tracking
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def expire_memory(a, p, t):
     """B.3: a sighting or attraction older than t_mem is cleared; without an attraction the agent searches."""
     if a.has_sighting and t - a.st > p.t_mem:
@@ -225,7 +226,7 @@ def expire_memory(a, p, t):
         a.tracking = False
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def insert(nbr, nbr_d2, slot, j, d2):
     """Put (d2, j) into the list nbr[:slot + 1], sorted by (d2, index), that holds nbr[:slot] sorted."""
     while slot > 0 and (nbr_d2[slot - 1] > d2 or (nbr_d2[slot - 1] == d2 and nbr[slot - 1] > j)):
@@ -236,7 +237,7 @@ def insert(nbr, nbr_d2, slot, j, d2):
     nbr[slot] = j
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def resort(nbr, nbr_d2, k, d2_from_i):
     """nbr[:k] sorted by their distances d2_from_i, by (squared distance, index), with those into nbr_d2[:k].
 
@@ -254,14 +255,14 @@ def resort(nbr, nbr_d2, k, d2_from_i):
             top_d2, top = d2, j
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def squared_distance(snap_x, snap_y, i, j):
     dx = snap_x[j] - snap_x[i]
     dy = snap_y[j] - snap_y[i]
     return dx * dx + dy * dy
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def distances_from(i, snap_x, snap_y, dist2):
     """Agent i's row and column of the squared-distance table (the same bits both ways)."""
     for j in range(snap_x.shape[0]):
@@ -270,7 +271,7 @@ def distances_from(i, snap_x, snap_y, dist2):
         dist2[j, i] = d2
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def nearest_neighbours(i, d2_from_i, k, nbr, nbr_d2, listed):
     """The k other agents nearest to agent i, by (squared distance, index), into nbr[:k]; returns their count.
 
@@ -300,19 +301,19 @@ def nearest_neighbours(i, d2_from_i, k, nbr, nbr_d2, listed):
     return k
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def repulsion_k(k, p):
     """How many of an agent's nearest neighbours repel (bob_agent.params.AgentParams.repulsion_k)."""
     return k if p.k_repulsion == 0 else p.k_repulsion
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def listed_k(k, p):
     """How many nearest neighbours an agent's list holds: enough to share with and to repel from."""
     return max(k, repulsion_k(k, p))
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def symmetric_neighbours(i, d2_from_i, row, nbr, agent_k, k, heard, heard_d2, listed):
     """bob_agent.strategy.symmetric_neighbours: the k nearest of agent i (row[:k]) and every agent j that has
     i among its own agent_k[j] nearest (nbr[j]), into heard[:n] by (squared distance, index); returns n."""
@@ -334,7 +335,7 @@ def symmetric_neighbours(i, d2_from_i, row, nbr, agent_k, k, heard, heard_d2, li
     return n
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def share(a, nbr, n, snap_st, snap_sx, snap_sy):
     """C.2: one-hop sharing of the n neighbours' own sightings (the first holder of the newest wins).
 
@@ -361,7 +362,7 @@ def share(a, nbr, n, snap_st, snap_sx, snap_sy):
         a.tracking = False
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def attraction_velocity(i, a, p, key, t):
     """C.3: omega * v, plus c * r * (p_att - x) with this step's draw r when there is an attraction."""
     ax = p.omega * a.vx
@@ -373,7 +374,7 @@ def attraction_velocity(i, a, p, key, t):
     return ax, ay
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def repulsion_velocity(a, k, nbr, nbr_d2, n, snap_x, snap_y, p):
     """C.4: the adapted radius and the repulsion from the n neighbours."""
     radius = a.radius
@@ -386,7 +387,7 @@ def repulsion_velocity(a, k, nbr, nbr_d2, n, snap_x, snap_y, p):
     return radius, rx, ry
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def move(a, vx, vy, radius, v_max, p):
     """D: speed rule, move, wall clamp (the stored velocity is not clamped)."""
     if p.normalise:
@@ -402,14 +403,14 @@ def move(a, vx, vy, radius, v_max, p):
     a.y = min(max(a.y + vy, -p.bound), p.bound)
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def snapshot_sighting(j, a, snap_st, snap_sx, snap_sy):
     snap_st[j] = a.st if a.has_sighting else NO_SIGHTING
     snap_sx[j] = a.sx
     snap_sy[j] = a.sy
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def act(i, a, kr, row, heard, n, v_max, snap, p, key, t):
     """C and D for agent i: share with heard[:n], attraction, repulsion from its kr nearest (row, whose
     squared distances are in the snapshot's nbr_d2), move."""
@@ -420,7 +421,7 @@ def act(i, a, kr, row, heard, n, v_max, snap, p, key, t):
     move(a, ax + rx, ay + ry, radius, v_max, p)
 
 
-@njit(cache=True, _nrt=False)  # a call of its own, which keeps the plain model's loop small (as step_replica)
+@compiled(_nrt=False)  # a call of its own, which keeps the plain model's loop small (as step_replica)
 def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
     """Every agent's C and D under the options that change the neighbours or the order: a repulsion count of
     its own (agent.k_repulsion), the symmetric network, sequential updates."""
@@ -452,8 +453,10 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
 
 # A step allocates nothing, so it runs without numba's reference counting (_nrt=False): with it, every
 # array handed to an inlined phase function was counted up and down once per agent, atomically, which
-# cost about a third of the step (benchmarks/profile_step.py).
-@njit(cache=True, _nrt=False)
+# cost about a third of the step (benchmarks/profile_step.py). It is inlined into run_replica's loop:
+# called instead, the code loaded from numba's cache ran about 5% slower than the same code compiled
+# in the process; inlined, both run alike (README, "The batch simulator").
+@compiled(_nrt=False, inline="always")
 def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
     """One whole step of one replica; returns (#targets covered, #agents tracking as recorded).
 
@@ -485,7 +488,7 @@ def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
     return covered, tracking
 
 
-@njit(cache=True)
+@compiled()
 def make_work(n_agents, n_targets, k_max):
     """Per-replica scratch of a step.
 
@@ -500,18 +503,24 @@ def make_work(n_agents, n_targets, k_max):
     )  # fmt: skip
 
 
-@njit(cache=True, parallel=True)
+@compiled(parallel=True)
 def advance(agents, targets, nbr, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered, win_tracking):
     """Run steps t0+1 .. t0+steps of every replica, adding counts into the window series.
 
     `params` is a one-element PARAMS_DTYPE array (a bare record cannot enter a parallel loop).
     """
     for r in prange(agents.shape[0]):
-        p = params[0]
         work = make_work(agents.shape[1], targets.shape[1], nbr.shape[2])
-        for s in range(steps):
-            t = t0 + 1 + s
-            covered, tracking = step_replica(agents[r], targets[r], nbr[r], agent_k, agent_vmax, p, keys[r], t, work)
-            w = (t - 1) // window
-            win_covered[r, w] += covered
-            win_tracking[r, w] += tracking
+        run_replica(agents[r], targets[r], nbr[r], agent_k, agent_vmax, params[0], keys[r], t0, steps, window,
+                    win_covered[r], win_tracking[r], work)  # fmt: skip
+
+
+@compiled(_nrt=False)
+def run_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t0, steps, window, win_covered, win_tracking, work):
+    """Steps t0+1 .. t0+steps of one replica, adding its counts into its window series."""
+    for s in range(steps):
+        t = t0 + 1 + s
+        covered, tracking = step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work)
+        w = (t - 1) // window
+        win_covered[w] += covered
+        win_tracking[w] += tracking

@@ -12,9 +12,10 @@ holds its perceived position from phase B to its decision, and its true position
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from bob_interfaces import randomness
+from bob_sim.engine.compiled import compiled
 from bob_sim.engine.jit_random import AGENT_NOISE, LINK, stream_id, uniform
 from bob_sim.engine.kernels import (
     NO_SIGHTING,
@@ -29,7 +30,7 @@ from bob_sim.engine.kernels import (
     step_targets,
 )
 
-normal_pair = njit(cache=True)(randomness.normal_pair)
+normal_pair = compiled()(randomness.normal_pair)
 
 # The fields of a beacon in a table: its step (NONE: no beacon), the sender's perceived position, its
 # own sighting (time NO_SIGHTING: none) and the mode it recorded at the step's start.
@@ -39,7 +40,7 @@ NONE = -1.0
 BOUND_MARGIN = 2.0  # the next step's guess of an agent's k-th squared distance: twice this step's
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def noisy(x, y, sigma, key, stream, t, draw):
     """(x, y) plus N(0, sigma^2) noise per axis from draws `draw` and `draw + 1`; the same point at sigma 0."""
     if sigma == 0.0:
@@ -48,7 +49,7 @@ def noisy(x, y, sigma, key, stream, t, draw):
     return x + sigma * nx, y + sigma * ny
 
 
-@njit(cache=True, _nrt=False)
+@compiled(_nrt=False)
 def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
     """Phase B through the sensors: each agent perceives its pose and the targets it detects (within rho
     of its true position), adopts the nearest by perceived distance and expires memory; #tracking recorded."""
@@ -83,7 +84,7 @@ def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
     return tracking
 
 
-@njit(cache=True, _nrt=False)
+@compiled(_nrt=False)
 def deliver(agents, true_x, true_y, recorded, held, flight, p, key, t):
     """Phase C's radio: send each beacon of step t to every recipient in range (true positions), lose it
     or delay it by the recipient's LINK draws, then hold what arrives at step t (newest of a sender wins)."""
@@ -125,7 +126,7 @@ def deliver(agents, true_x, true_y, recorded, held, flight, p, key, t):
             arriving[STEP, i, j] = NONE
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def counts_as_new(sx, sy, seen_x, seen_y, count, separation):
     """strategy.targets_in_sight: a sighting is a further target unless within `separation` of one counted."""
     for q in range(count):
@@ -136,7 +137,7 @@ def counts_as_new(sx, sy, seen_x, seen_y, count, separation):
     return True
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def usable(a, held, i, p, t, seen_st, seen_x, seen_y, cand, cand_d2):
     """The beacons agent i holds at most max_age old (older ones are forgotten), their senders and squared
     perceived distances into cand[:m] in sender order; a held sighting older than t_mem reads as none
@@ -170,7 +171,7 @@ def usable(a, held, i, p, t, seen_st, seen_x, seen_y, cand, cand_d2):
     return m, engaged, in_sight
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def nearest(cand, cand_d2, m, k, nbr, nbr_d2, bound):
     """K_i: the min(k, m) candidates nearest by (squared distance, sender) into nbr[:n]; returns n.
 
@@ -195,7 +196,7 @@ def nearest(cand, cand_d2, m, k, nbr, nbr_d2, bound):
     return n
 
 
-@njit(cache=True, inline="always")
+@compiled(inline="always")
 def adapt_k(a, heard, engaged, in_sight, recorded, p):
     """bob_agent.strategy.adapt_k: steer kappa to hold the running share of tracking agents at a target
     that rises with the running count of targets in sight."""
@@ -209,7 +210,7 @@ def adapt_k(a, heard, engaged, in_sight, recorded, p):
     a.in_sight = sighted
 
 
-@njit(cache=True, _nrt=False)
+@compiled(_nrt=False)
 def step_replica(agents, targets, agent_k, agent_vmax, p, key, t, held, flight, work):
     """One step of one replica at sea; returns (#targets covered, #agents tracking as recorded)."""
     true_x, true_y, recorded, seen_st, seen_x, seen_y, nbr, nbr_d2, cand, cand_d2, bound, contact, tx0, ty0, near = work
@@ -237,7 +238,7 @@ def step_replica(agents, targets, agent_k, agent_vmax, p, key, t, held, flight, 
     return covered, tracking
 
 
-@njit(cache=True)
+@compiled()
 def make_work(n_agents, n_targets):
     """Per-replica scratch: true positions, recorded modes, usable sightings, the targets in sight, K_i,
     the usable beacons' senders and distances, each agent's guess of its k-th distance, contacts,
@@ -251,7 +252,7 @@ def make_work(n_agents, n_targets):
     )  # fmt: skip
 
 
-@njit(cache=True, parallel=True)
+@compiled(parallel=True)
 def advance(agents, targets, agent_k, agent_vmax, params, keys, held, flight, t0, steps, window, covered, tracked):
     """Run steps t0+1 .. t0+steps of every replica at sea, adding counts into the window series."""
     for r in prange(agents.shape[0]):
