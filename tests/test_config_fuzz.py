@@ -353,7 +353,7 @@ class Recorder:
             "engine": engine, "config": scenario.to_dict(), "version": "under test", "series": {},
         }  # fmt: skip
 
-    def fleet(self, scenario: Scenario, args, domain_id: int, participants: list[int] | None = None) -> "Recorder":
+    def fleet(self, scenario: Scenario, args, domain_id: int, *_ids_and_lease) -> "Recorder":
         self.scenarios.append(scenario)
         return self
 

@@ -20,7 +20,8 @@ ROS_SIDE = {
 }  # fmt: skip
 # The compiled twin and what runs it (commands, drawing of batch runs): numba, never rclpy.
 COMPILED = {
-    "bob_sim.engine.batch", "bob_sim.engine.jit_random", "bob_sim.engine.kernels", "bob_sim.engine.sea", "bob_sim.cli",
+    "bob_sim.engine.batch", "bob_sim.engine.compiled", "bob_sim.engine.jit_random", "bob_sim.engine.kernels",
+    "bob_sim.engine.sea", "bob_sim.cli",
     "bob_sim.commands.run", "bob_sim.experiments.drawing",
 }  # fmt: skip
 
