@@ -110,6 +110,8 @@ class BatchSimulation:
             self.held = np.zeros((self.replicas, sea.FIELDS, n, n))
             self.flight = np.zeros((self.replicas, scenario.radio.delay + 1, sea.FIELDS, n, n))
             self.held[:, sea.STEP] = self.flight[:, :, sea.STEP] = sea.NONE
+        else:
+            self.work = kernels.make_work(n, j, k_max)  # one replica's scratch (`advance` makes its own per replica)
         self.t = 0
         self.window = scenario.run.window
         self.win_covered = np.zeros((self.replicas, 0), np.int64)
@@ -129,6 +131,11 @@ class BatchSimulation:
             sea.advance(
                 self.agents, self.targets, self.agent_k, self.agent_vmax, self.params, self.keys, self.held,
                 self.flight, self.t, steps, self.window, self.win_covered, self.win_tracking,
+            )  # fmt: skip
+        elif self.replicas == 1:  # called directly, outside numba's parallel loop: 1.04-1.06x
+            kernels.run_replica(
+                self.agents[0], self.targets[0], self.neighbours[0], self.agent_k, self.agent_vmax, self.params[0],
+                self.keys[0], self.t, steps, self.window, self.win_covered[0], self.win_tracking[0], self.work,
             )  # fmt: skip
         else:
             kernels.advance(
