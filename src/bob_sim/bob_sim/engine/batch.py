@@ -110,8 +110,8 @@ class BatchSimulation:
             self.held = np.zeros((self.replicas, sea.FIELDS, n, n))
             self.flight = np.zeros((self.replicas, scenario.radio.delay + 1, sea.FIELDS, n, n))
             self.held[:, sea.STEP] = self.flight[:, :, sea.STEP] = sea.NONE
-        else:
-            self.work = kernels.make_work(n, j, k_max)  # one replica's scratch (`advance` makes its own per replica)
+        elif self.replicas == 1:
+            self.work = kernels.make_work(n, j, k_max)  # its scratch (`kernels.advance` makes one per replica)
         self.t = 0
         self.window = scenario.run.window
         self.win_covered = np.zeros((self.replicas, 0), np.int64)
