@@ -13,6 +13,7 @@ from bob_agent.params import AgentParams
 from bob_agent.strategy import (
     AgentState,
     Sighting,
+    adapt_k,
     adapt_radius,
     decide,
     initial_state,
@@ -496,3 +497,45 @@ def test_decide_applies_the_speed_rule_to_the_sum() -> None:
 def test_decide_does_not_move_the_agent() -> None:
     out = decide(agent(1.0, 2.0, vx=0.05), [beacon(1, 3.0, 2.0)], AgentParams(k=1), no_draw)
     assert (out.x, out.y) == (1.0, 2.0)
+
+
+# --- MODEL.md 9.3: the adaptive k (docs/ADAPTIVE.md) -------------------------------------------------------
+
+
+def searcher(sender: int, step: int = 5, sighting: Sighting | None = None, tracking: bool = False) -> BeaconRow:
+    return BeaconRow(sender, step, float(sender), 0.0, sighting, tracking)
+
+
+def test_engagement_grows_k_while_fewer_buoys_track_than_wanted() -> None:
+    """Nobody of 1 + 3 tracks: share 0; running 0.33 - 0.05 * 0.33 = 0.3135, in sight 1 - 0.05 = 0.95,
+    wanted 0.33, so kappa 10 * (1 + 0.02 * 0.0165) = 10.0033."""
+    params = AgentParams(adapt="engagement")
+    state = agent(kappa=10.0, engagement=0.33, in_sight=1.0)
+    after = adapt_k(state, None, 5, [searcher(1), searcher(2), searcher(3)], False, params, 49)
+    assert after.engagement == pytest.approx(0.3135) and after.in_sight == pytest.approx(0.95)
+    assert after.kappa == pytest.approx(10.0033)
+    assert adapt_k(state, None, 5, [searcher(1), searcher(2), searcher(3)], False, replace(params, adapt="anchored"),
+                   49) == after  # within the band [6, 24] around k_ref = 12 the rules agree  # fmt: skip
+
+
+def test_anchored_keeps_k_within_its_band_around_the_reference_k() -> None:
+    """One target in sight: k_ref 12, band x/÷ 2: a kappa of 30 is held at 24, one of 3 at 6."""
+    anchored, engagement = AgentParams(adapt="anchored"), AgentParams(adapt="engagement")
+    high, low = agent(kappa=30.0, engagement=0.33, in_sight=1.0), agent(kappa=3.0, engagement=0.33, in_sight=1.0)
+    assert adapt_k(high, None, 5, [searcher(1)], False, anchored, 49).kappa == 24.0
+    assert adapt_k(high, None, 5, [searcher(1)], False, engagement, 49).kappa > 30.0
+    assert adapt_k(low, None, 5, [searcher(1)], True, anchored, 49).kappa == 6.0
+    assert adapt_k(low, None, 5, [searcher(1)], True, engagement, 49).kappa < 3.0
+
+
+def test_the_reference_k_falls_with_the_targets_in_sight_and_k_max_still_bounds_k() -> None:
+    """Three distinct fresh sightings, running count 3: k_ref = 12 / (1 + 0.4 * 2) = 6.67, so kappa 20 is held
+    at 2 * 6.67 = 13.33; and a k_max of 5 below the band wins."""
+    heard = [searcher(s, sighting=Sighting(10.0 * s, 0.0, 5), tracking=True) for s in (1, 2, 3)]
+    state = agent(kappa=20.0, engagement=0.5, in_sight=3.0)
+    params = AgentParams(adapt="anchored")
+    after = adapt_k(state, None, 5, heard, True, params, 49)
+    assert after.in_sight == 3.0 and after.kappa == pytest.approx(2 * 12.0 / 1.8)
+    assert adapt_k(state, None, 5, heard, True, params, 5).kappa == 5.0
+    # without the fall the band is 6..24 and kappa moves freely: share 1, running 0.525, wanted 0.53
+    assert adapt_k(state, None, 5, heard, True, replace(params, adapt_k_fall=0.0), 49).kappa == pytest.approx(20.002)

@@ -159,6 +159,13 @@ SEA = {
     "adaptive k, mixed fleet": (
         "evasive", {"agents": 20, "fast": 8, "k": 6, "arena": 8.0, "agent.adapt": "engagement"}
     ),
+    "anchored adaptive k, J=3, a narrow band": (
+        "evasive", {"agents": 24, "k": 6, "arena": 6.0, "targets.count": 3, "agent.adapt": "anchored",
+                    "agent.adapt_k_ref": 5.0, "agent.adapt_band": 1.3}
+    ),
+    "anchored adaptive k, radio range, mixed fleet": (
+        "evasive", {"agents": 20, "fast": 8, "k": 6, "arena": 8.0, "radio.range": 4.0, "agent.adapt": "anchored"}
+    ),
     "k_repulsion with loss, delay and held beacons": (
         "evasive", {"agents": 16, "k": 5, "arena": 7.0, "radio.loss": 0.3, "radio.delay": 2, "radio.max_age": 3,
                     "agent.k_repulsion": 9}

@@ -6,7 +6,7 @@ from bob_interfaces.params import check_fields, param
 from bob_interfaces.validation import check_float
 
 SPEED_RULES = ("cap", "normalise")
-ADAPT_RULES = ("none", "engagement")  # MODEL.md 9.3; docs/ADAPTIVE.md describes the rule
+ADAPT_RULES = ("none", "engagement", "anchored")  # MODEL.md 9.3; docs/ADAPTIVE.md describes the rule
 NETWORKS = ("knn", "symmetric")  # docs/SPLIT-K.md
 PEER_FIELDS = ("peer_k", "peer_k_fast", "peer_first_fast")  # set per buoy from fleet.* (Scenario.agent_params)
 
@@ -31,8 +31,8 @@ class AgentParams:
     exponent: float = param(6.0, "repulsion exponent d", low=0.0, high=64.0, low_open=True)
     eps: float = param(1e-9, "distance floor of the repulsion", unit="model units", low=0.0, high=1.0, low_open=True)
     speed_rule: str = param("cap", "cap: limit the speed to v_max; normalise: always at v_max", choices=SPEED_RULES)
-    adapt: str = param("none", "none: a fixed k; engagement: each agent tunes its own k (docs/ADAPTIVE.md)",
-                       choices=ADAPT_RULES)  # fmt: skip
+    adapt: str = param("none", "none: a fixed k; engagement: each agent tunes its own k; anchored: the same, "
+                       "within a band around a reference k (docs/ADAPTIVE.md)", choices=ADAPT_RULES)  # fmt: skip
     adapt_target: float = param(0.33, "engagement: the share of tracking agents it steers k to, with one target "
                                 "in sight", low=0.0, high=1.0)  # fmt: skip
     adapt_per_target: float = param(0.1, "engagement: how much that share rises per further target in sight",
@@ -42,6 +42,10 @@ class AgentParams:
     adapt_rate: float = param(0.05, "engagement: weight of the newest step in the running share", low=0.0, high=1.0,
                               low_open=True)  # fmt: skip
     adapt_gain: float = param(0.02, "engagement: relative change of k per step and unit of share error", low=0.0)
+    adapt_k_ref: float = param(12.0, "anchored: the reference k with one target in sight", low=1.0)
+    adapt_k_fall: float = param(0.4, "anchored: the reference k is divided by 1 + this per further target in sight",
+                                low=0.0)  # fmt: skip
+    adapt_band: float = param(2.0, "anchored: k stays within the reference k divided or multiplied by this", low=1.0)
     k_repulsion: int = param(0, "neighbours used for repulsion, nearest first (0: the buoy's own k_i, as before)",
                              low=0)  # fmt: skip
     network: str = param("knn", "knn: a buoy hears its k nearest; symmetric: also every buoy that has it among "

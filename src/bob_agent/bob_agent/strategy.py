@@ -64,10 +64,12 @@ def adapt_k(
     params: AgentParams,
     k_max: int,
 ) -> AgentState:
-    """MODEL.md 9.3, rule `engagement` (docs/ADAPTIVE.md): steer kappa so that the running share of
-    tracking agents among itself and the buoys it hears (modes as recorded at the step's start) stays at
-    a target that rises with the running count of targets in sight; more engaged than wanted shrinks k
-    (less exploitation), less engaged grows it. `own` is its sighting as perceived at t. 1 <= kappa <= k_max."""
+    """MODEL.md 9.3, rules `engagement` and `anchored` (docs/ADAPTIVE.md): steer kappa so that the running
+    share of tracking agents among itself and the buoys it hears (modes as recorded at the step's start)
+    stays at a target that rises with the running count of targets in sight; more engaged than wanted
+    shrinks k (less exploitation), less engaged grows it. `anchored` keeps kappa within a band around a
+    reference k that falls with the targets in sight. `own` is its sighting as perceived at t.
+    1 <= kappa <= k_max."""
     engaged = int(recorded) + sum(1 for b in heard if b.tracking)
     share = engaged / (1 + len(heard))
     running = state.engagement + params.adapt_rate * (share - state.engagement)
@@ -75,6 +77,9 @@ def adapt_k(
     in_sight = state.in_sight + params.adapt_rate * (seen - state.in_sight)
     target = params.adapt_target + params.adapt_per_target * max(in_sight - 1.0, 0.0)
     kappa = state.kappa * (1.0 + params.adapt_gain * (target - running))
+    if params.adapt == "anchored":
+        k_ref = params.adapt_k_ref / (1.0 + params.adapt_k_fall * max(in_sight - 1.0, 0.0))
+        kappa = min(max(kappa, k_ref / params.adapt_band), k_ref * params.adapt_band)
     return replace(state, kappa=min(max(kappa, 1.0), float(k_max)), engagement=running, in_sight=in_sight)
 
 

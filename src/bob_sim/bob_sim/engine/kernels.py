@@ -47,7 +47,8 @@ PARAMS_DTYPE = np.dtype(
         # the sea (MODEL.md section 9; radio_range < 0: unlimited) and the adaptive k (bob_sim.engine.sea)
         ("radio_range", "f8"), ("loss", "f8"), ("max_age", "i8"), ("pose_sigma", "f8"), ("p_detect", "f8"),
         ("detect_sigma", "f8"), ("adapt", "?"), ("adapt_target", "f8"), ("adapt_rate", "f8"), ("adapt_gain", "f8"),
-        ("adapt_per_target", "f8"), ("adapt_separation", "f8"), ("k_max", "i8"),
+        ("adapt_per_target", "f8"), ("adapt_separation", "f8"), ("anchored", "?"), ("adapt_k_ref", "f8"),
+        ("adapt_k_fall", "f8"), ("adapt_band", "f8"), ("k_max", "i8"),
         # docs/SPLIT-K.md: the repulsion neighbour count (0: k_i) and the symmetric network
         ("k_repulsion", "i8"), ("symmetric", "?"),
     ]

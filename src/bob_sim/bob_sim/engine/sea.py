@@ -199,12 +199,15 @@ def nearest(cand, cand_d2, m, k, nbr, nbr_d2, bound):
 @compiled(inline="always")
 def adapt_k(a, heard, engaged, in_sight, recorded, p):
     """bob_agent.strategy.adapt_k: steer kappa to hold the running share of tracking agents at a target
-    that rises with the running count of targets in sight."""
+    that rises with the running count of targets in sight (anchored: within a band around a reference k)."""
     share_now = (int(recorded) + engaged) / (1 + heard)
     running = a.engagement + p.adapt_rate * (share_now - a.engagement)
     sighted = a.in_sight + p.adapt_rate * (in_sight - a.in_sight)
     target = p.adapt_target + p.adapt_per_target * max(sighted - 1.0, 0.0)
     kappa = a.kappa * (1.0 + p.adapt_gain * (target - running))
+    if p.anchored:
+        k_ref = p.adapt_k_ref / (1.0 + p.adapt_k_fall * max(sighted - 1.0, 0.0))
+        kappa = min(max(kappa, k_ref / p.adapt_band), k_ref * p.adapt_band)
     a.kappa = min(max(kappa, 1.0), float(p.k_max))
     a.engagement = running
     a.in_sight = sighted
