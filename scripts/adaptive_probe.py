@@ -1,6 +1,6 @@
-"""Where the adaptive rule (agent.adapt = engagement, docs/ADAPTIVE.md) puts k, by sea condition.
+"""Where the adaptive rules (agent.adapt = engagement and anchored, docs/ADAPTIVE.md) put k, by sea condition.
 
-Runs the batch engine on a few conditions, each with the rule and with a fixed k, and prints Xi, Theta
+Runs the batch engine on a few conditions, each with each rule and with a fixed k, and prints Xi, Theta
 and the spread of the buoys' kappa (10th, 50th and 90th percentiles over buoys and sampled steps, after
 the first fifth of the run), split by mode. The runs record no k_i; this looks at it directly.
 
@@ -55,9 +55,10 @@ def main() -> None:
     print(f"{args.fast} BoB-1 + {50 - args.fast} BoB-0, J = {args.targets}, {args.steps:,} steps, "
           f"{args.replicas} replicas, seed {args.seed}")  # fmt: skip
     for name, change in CONDITIONS.items():
-        rules = {"adaptive": {"agent.adapt": "engagement"}, f"k = {args.fixed_k}": {"fleet.k": args.fixed_k}}
+        rules = {"engagement": {"agent.adapt": "engagement"}, "anchored": {"agent.adapt": "anchored"},
+                 f"k = {args.fixed_k}": {"fleet.k": args.fixed_k}}  # fmt: skip
         for label, rule in rules.items():
-            print(f"{name:14s} {label:9s} {probe({**common, **change, **rule}, args.steps)}", flush=True)
+            print(f"{name:14s} {label:10s} {probe({**common, **change, **rule}, args.steps)}", flush=True)
 
 
 if __name__ == "__main__":

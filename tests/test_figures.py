@@ -278,25 +278,33 @@ def test_sea_judges_each_degradation_from_the_ideal_end() -> None:
     assert sea.FIGURE.held_out({}) == [] and sea.FIGURE.runs(True)[1] == 0
 
 
-def adaptive_means(ratio: float):
-    """Xi(k) peaked at k = 8 in every condition; the adaptive agent at `ratio` of that peak."""
+def adaptive_means(engagement: float, anchored: float):
+    """Xi(k) peaked at k = 8 in every condition; each adaptive rule at its ratio of that peak."""
 
     def means(p):
-        top = 0.5 if adaptive.SUITE[adaptive.condition(p)] == "tuning" else 0.3
-        if p.adapt == "engagement":
-            return top * ratio, 0.4
+        top = 0.5 if adaptive.group(adaptive.condition(p)) == "tuning" else 0.3
+        if p.adapt != "none":
+            return top * {"engagement": engagement, "anchored": anchored}[p.adapt], 0.4
         return top - 0.002 * (p.k - 8) ** 2, 0.3
 
     return means
 
 
-@pytest.mark.parametrize(("ratio", "expected"), [(0.99, [S, S, S, S]), (0.7, [N, N, N, N])])
-def test_adaptive_compares_with_the_best_fixed_k_and_k14_on_fresh_replicas(ratio: float, expected) -> None:
-    data = synthetic(adaptive.FIGURE, adaptive_means(ratio))
-    assert len(data.fresh) == 3 * len(adaptive.SUITE) == 3 * 64
+@pytest.mark.parametrize(
+    ("engagement", "anchored", "expected"),
+    [(0.99, 0.99, [S] * 12), (0.7, 0.7, [N] * 12), (0.7, 0.99, [N] * 6 + [S] * 6)],
+)
+def test_adaptive_compares_each_rule_with_the_best_fixed_k_and_k14_on_fresh_replicas(
+    engagement: float, anchored: float, expected
+) -> None:
+    data = synthetic(adaptive.FIGURE, adaptive_means(engagement, anchored))
+    assert len(data.fresh) == 4 * len(adaptive.SUITE) == 4 * 100
     found = adaptive.check(data)
-    assert verdicts(found) == expected  # goal and "beats k = 14", for the tuning and the held-out conditions
-    assert sum(g == "tuning" for g in adaptive.SUITE.values()) == 12
+    assert verdicts(found) == expected  # goal and "beats k = 14" per rule, for tuning, held-out and unseen
+    groups = [adaptive.group(c) for c in adaptive.SUITE]
+    assert [groups.count(g) for g in adaptive.GROUPS] == [12, 52, 36]
+    assert list(adaptive.SUITE)[:64] == list(adaptive.TUNING | adaptive.HELD_OUT)  # the unseen ones append
+    assert found.table[2].endswith(f"| {engagement:.2f} | {anchored:.2f} |")  # each rule's ratio to the best k
 
 
 def test_sea_k_asks_whether_k_star_moves_with_range_and_noise() -> None:

@@ -38,7 +38,7 @@ FLEETS = {
     ],
     "sensing noise and misses, adaptive k in the agent nodes": [
         "--agents", "10", "--fast", "4", "--k", "4", "--targets", "2", "--arena", "7", "--set", "pose_sigma=0.3",
-        "--set", "p_detect=0.7", "--set", "detect_sigma=0.2", "--set", "agent.adapt=engagement",
+        "--set", "p_detect=0.7", "--set", "detect_sigma=0.2", "--set", "agent.adapt=anchored",
     ],
 }  # fmt: skip
 

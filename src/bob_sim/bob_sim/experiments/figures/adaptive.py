@@ -1,12 +1,15 @@
-"""Beyond the paper (MODEL.md 9.3): the adaptive agent (agent.adapt = engagement, docs/ADAPTIVE.md) against
-the best fixed k of each condition and against the preset's k = 14, over a suite of conditions.
+"""Beyond the paper (MODEL.md 9.3): the adaptive agents (agent.adapt = engagement and anchored, docs/ADAPTIVE.md)
+against the best fixed k of each condition and against the preset's k = 14, over a suite of conditions.
 
 The suite: the 12 tuning conditions (4 compositions x J = 1, 2, 3 at the paper's density, on an ideal sea)
-on which the rule's defaults were chosen, and 52 held out from that tuning: each of 6 departures (two
+on which both rules' defaults were chosen; 52 held out from that tuning: each of 6 departures (two
 densities of the transition region, radio ranges 3 and 6, beacon loss 0.3, pose noise 0.5) for every
-composition with J = 1 and 3, and all three sea departures at once for every composition with J = 2.
+composition with J = 1 and 3, and all three sea departures at once for every composition with J = 2
+(they showed where `engagement` fails, and so informed the form of `anchored`); and 36 unseen, added with
+`anchored` and looked at by neither design: 4 milder departures (density 0.08, radio range 4.5, loss 0.15,
+pose noise 0.25) for every composition with J = 1 and 3, and the three sea ones at once with J = 2.
 In each condition a fixed-k sweep gives the best fixed k, chosen on the grid's replicas; the best fixed
-k, k = 14 and the adaptive agent are then all valued on the same fresh replicas.
+k, k = 14 and the adaptive agents are then all valued on the same fresh replicas.
 """
 
 import math
@@ -19,12 +22,14 @@ from bob_sim.experiments.figure import QUICK_STEPS, Cell, Data, Figure, Settings
 from bob_sim.experiments.optima import best_per
 from bob_sim.experiments.statistics import Estimate
 
-ADAPTIVE_STEPS = 100_000  # a quarter of the paper's runs: 64 conditions x 11 points
+ADAPTIVE_STEPS = 100_000  # a quarter of the paper's runs: 100 conditions x 11 points
 FIXED_K = [2, 4, 6, 8, 10, 12, 14, 17, 20, 25]
 PRESET_K = 14
 COMPOSITIONS = [0, 15, 30, 45]  # BoB-1 of 50
 GOAL = 0.95  # of the best fixed k's Xi, in every condition
-FRESH = 6  # fresh replicas of the three valued cells of each of the 64 conditions
+FRESH = 6  # fresh replicas of the four valued cells of each condition
+RULES = ("engagement", "anchored")  # the adaptive rules, in the order they were designed
+GROUPS = ("tuning", "held out", "unseen")
 
 
 class Condition(NamedTuple):
@@ -43,7 +48,7 @@ class Point(NamedTuple):
     radio_range: float | None
     loss: float
     pose_sigma: float
-    adapt: str  # "none" (a fixed k) or "engagement"
+    adapt: str  # "none" (a fixed k), or one of RULES
     k: int  # the fixed k, or the adaptive agent's initial k
 
 
@@ -60,18 +65,31 @@ DEPARTURES = {  # name -> the fields it changes from the base condition
     "pose noise 0.5": {"pose_sigma": 0.5},
 }
 COMBINED = {"radio_range": 6.0, "loss": 0.3, "pose_sigma": 0.5}
+UNSEEN = {  # milder departures, added with the anchored rule after its design and tuning
+    "density 0.08 (L = 25)": {"arena": 25.0},
+    "radio range 4.5": {"radio_range": 4.5},
+    "loss 0.15": {"loss": 0.15},
+    "pose noise 0.25": {"pose_sigma": 0.25},
+}
+UNSEEN_COMBINED = {"radio_range": 4.5, "loss": 0.15, "pose_sigma": 0.25}
 
 
-def conditions() -> dict[Condition, str]:
-    """Every condition of the suite -> its group: 'tuning' or the departure it holds out."""
-    suite = {base(f, j): "tuning" for f in COMPOSITIONS for j in (1, 2, 3)}
-    for name, change in DEPARTURES.items():
+def departures(changes: dict[str, dict], combined: dict, combined_name: str) -> dict[Condition, str]:
+    """Each departure for every composition with J = 1 and 3, and the combined one with J = 2."""
+    suite = {}
+    for name, change in changes.items():
         suite |= {base(f, j)._replace(**change): name for f in COMPOSITIONS for j in (1, 3)}
-    suite |= {base(f, 2)._replace(**COMBINED): "range 6 + loss 0.3 + noise 0.5" for f in COMPOSITIONS}
-    return suite
+    return suite | {base(f, 2)._replace(**combined): combined_name for f in COMPOSITIONS}
 
 
-SUITE = conditions()
+TUNING = {base(f, j): "tuning" for f in COMPOSITIONS for j in (1, 2, 3)}
+HELD_OUT = departures(DEPARTURES, COMBINED, "range 6 + loss 0.3 + noise 0.5")
+UNSEEN_SUITE = departures(UNSEEN, UNSEEN_COMBINED, "range 4.5 + loss 0.15 + noise 0.25")
+SUITE = TUNING | HELD_OUT | UNSEEN_SUITE  # condition -> its departure ('tuning' for none); later groups append
+
+
+def group(c: Condition) -> str:
+    return "tuning" if c in TUNING else "held out" if c in HELD_OUT else "unseen"
 
 
 def condition(point: Point) -> Condition:
@@ -79,8 +97,9 @@ def condition(point: Point) -> Condition:
 
 
 def points() -> tuple[Point, ...]:
+    """The grid: the fixed-k sweep and the first rule of every condition (a resumed run only appends)."""
     return tuple(
-        Point(*c, rule, k) for c in SUITE for rule, k in [*(("none", k) for k in FIXED_K), ("engagement", PRESET_K)]
+        Point(*c, rule, k) for c in SUITE for rule, k in [*(("none", k) for k in FIXED_K), (RULES[0], PRESET_K)]
     )
 
 
@@ -88,9 +107,9 @@ def fixed(point: Point) -> bool:
     return point.adapt == "none"
 
 
-def valued(c: Condition, best: Point) -> tuple[Point, Point, Point]:
-    """The condition's best fixed k, k = 14 and the adaptive agent."""
-    return best, Point(*c, "none", PRESET_K), Point(*c, "engagement", PRESET_K)
+def valued(c: Condition, best: Point) -> tuple[Point, ...]:
+    """The condition's best fixed k, k = 14 and each adaptive rule."""
+    return best, Point(*c, "none", PRESET_K), *(Point(*c, rule, PRESET_K) for rule in RULES)
 
 
 def held_out(cells) -> list[Point]:
@@ -114,29 +133,33 @@ def name(c: Condition) -> str:
 def check(data: Data[Point]) -> Findings:
     found = Findings()
     best = best_per(data.choice, condition, fixed)
-    goal, beat, rows = {"tuning": [], "held out": []}, {"tuning": [], "held out": []}, []
+    goal = {(rule, g): [] for rule in RULES for g in GROUPS}
+    beat = {(rule, g): [] for rule in RULES for g in GROUPS}
+    rows = []
     for c, b in best.items():
-        top, preset, adaptive = (data.fresh[p] for p in valued(c, b))
-        group = "tuning" if SUITE[c] == "tuning" else "held out"
-        goal[group].append(Comparison(adaptive.xi - top.xi * GOAL, label=name(c)))
-        beat[group].append(Comparison(adaptive.xi - preset.xi, label=name(c)))
-        rows.append([name(c), SUITE[c], b.k, fmt(top.xi), fmt(preset.xi), fmt(adaptive.xi),
-                     f"{adaptive.xi.value / top.xi.value:.2f}" if top.xi.value else "n/a"])  # fmt: skip
-    for group in ("tuning", "held out"):
-        found.claims.append(claim(
-            f"The adaptive agent reaches at least {GOAL:.0%} of the best fixed k's Xi in every {group} condition.",
-            goal[group], f"{len(goal[group])} conditions",
-        ))  # fmt: skip
-        wins = sum(t.quantity.interval()[0] > 0 for t in beat[group])
-        losses = sum(t.quantity.interval()[1] < 0 for t in beat[group])
-        found.claims.append(claim(
-            f"The adaptive agent beats the preset's k = {PRESET_K} in most {group} conditions.",
-            [Comparison(_share(wins, len(beat[group])))],
-            f"better in {wins}, worse in {losses}, within noise in {len(beat[group]) - wins - losses} "
-            f"of {len(beat[group])}",
-        ))  # fmt: skip
+        top, preset, *rules = (data.fresh[p] for p in valued(c, b))
+        for rule, cell in zip(RULES, rules, strict=True):
+            goal[rule, group(c)].append(Comparison(cell.xi - top.xi * GOAL, label=name(c)))
+            beat[rule, group(c)].append(Comparison(cell.xi - preset.xi, label=name(c)))
+        ratios = [f"{cell.xi.value / top.xi.value:.2f}" if top.xi.value else "n/a" for cell in rules]
+        rows.append([name(c), SUITE[c], b.k, fmt(top.xi), fmt(preset.xi), *(fmt(cell.xi) for cell in rules), *ratios])
+    for rule in RULES:
+        for g in GROUPS:
+            found.claims.append(claim(
+                f"`{rule}` reaches at least {GOAL:.0%} of the best fixed k's Xi in every {g} condition.",
+                goal[rule, g], f"{len(goal[rule, g])} conditions",
+            ))  # fmt: skip
+            wins = sum(t.quantity.interval()[0] > 0 for t in beat[rule, g])
+            losses = sum(t.quantity.interval()[1] < 0 for t in beat[rule, g])
+            found.claims.append(claim(
+                f"`{rule}` beats the preset's k = {PRESET_K} in most {g} conditions.",
+                [Comparison(_share(wins, len(beat[rule, g])))],
+                f"better in {wins}, worse in {losses}, within noise in {len(beat[rule, g]) - wins - losses} "
+                f"of {len(beat[rule, g])}",
+            ))  # fmt: skip
     found.table = table(["condition", "group", "best fixed k", "Ξ best k (fresh)", f"Ξ k={PRESET_K} (fresh)",
-                         "Ξ adaptive (fresh)", "adaptive / best"], rows)  # fmt: skip
+                         *(f"Ξ {rule} (fresh)" for rule in RULES), *(f"{rule} / best" for rule in RULES)],
+                        rows)  # fmt: skip
     return found
 
 
@@ -147,18 +170,20 @@ def _share(wins: int, total: int) -> Estimate:
 
 def plot(data: Data[Point], found: Findings, title: str, path: Path) -> None:
     best = best_per(data.choice, condition, fixed)
-    ordered = sorted(best, key=lambda c: (SUITE[c] != "tuning", SUITE[c], c.fast, c.targets))
-    figure, (ax,) = plots.canvas(1, title, width=14.0, height=5.5)
+    ordered = sorted(best, key=lambda c: (GROUPS.index(group(c)), SUITE[c], c.fast, c.targets))
+    figure, (ax,) = plots.canvas(1, title, width=18.0, height=5.5)
     top = GOAL
-    for index, (label, pick) in enumerate((("best fixed k", 0), (f"k = {PRESET_K}", 1), ("adaptive", 2))):
-        cells: list[Cell] = [data.fresh[valued(c, best[c])[pick]] for c in ordered]
-        xs = [i + (index - 1) * 0.25 for i in range(len(ordered))]
+    labels = ("best fixed k", f"k = {PRESET_K}", *RULES)
+    width = 0.8 / len(labels)
+    for index, label in enumerate(labels):
+        cells: list[Cell] = [data.fresh[valued(c, best[c])[index]] for c in ordered]
+        xs = [i + (index - (len(labels) - 1) / 2) * width for i in range(len(ordered))]
         ratio = [c.xi.value / data.fresh[best[o]].xi.value if data.fresh[best[o]].xi.value else 0.0
                  for c, o in zip(cells, ordered, strict=True)]  # fmt: skip
-        ax.bar(xs, ratio, width=0.25, color=plots.COLOURS[index], label=label)
+        ax.bar(xs, ratio, width=width, color=plots.COLOURS[index], label=label)
         top = max(top, *ratio)
     ax.axhline(GOAL, color="black", linewidth=0.8, linestyle="--")
-    ax.set_xticks(range(len(ordered)), [name(c) for c in ordered], rotation=90, fontsize=5)
+    ax.set_xticks(range(len(ordered)), [name(c) for c in ordered], rotation=90, fontsize=4)
     ax.set(ylabel="Ξ / Ξ of the best fixed k (fresh replicas)", ylim=(0, 1.05 * max(top, 1.1)))
     ax.legend(fontsize=7)
     plots.save(figure, path)
@@ -166,7 +191,8 @@ def plot(data: Data[Point], found: Findings, title: str, path: Path) -> None:
 
 FIGURE = Figure(
     name="adaptive",
-    title="The adaptive agent against the best fixed k and k = 14, in 64 conditions (12 tuning, 52 held out)",
+    title=f"The adaptive agents against the best fixed k and k = 14, in {len(SUITE)} conditions ({len(TUNING)} tuning, "
+    f"{len(HELD_OUT)} held out, {len(UNSEEN_SUITE)} unseen)",
     point=Point,
     keys=(
         "fleet.fast",
