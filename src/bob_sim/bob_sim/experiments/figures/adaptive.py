@@ -135,14 +135,17 @@ def check(data: Data[Point]) -> Findings:
     best = best_per(data.choice, condition, fixed)
     goal = {(rule, g): [] for rule in RULES for g in GROUPS}
     beat = {(rule, g): [] for rule in RULES for g in GROUPS}
-    rows = []
+    rows, ratios = [], {}  # ratios: (departure, rule) -> [(Xi / Xi of the best fixed k, above k = 14)]
     for c, b in best.items():
         top, preset, *rules = (data.fresh[p] for p in valued(c, b))
+        shares = []
         for rule, cell in zip(RULES, rules, strict=True):
             goal[rule, group(c)].append(Comparison(cell.xi - top.xi * GOAL, label=name(c)))
             beat[rule, group(c)].append(Comparison(cell.xi - preset.xi, label=name(c)))
-        ratios = [f"{cell.xi.value / top.xi.value:.2f}" if top.xi.value else "n/a" for cell in rules]
-        rows.append([name(c), SUITE[c], b.k, fmt(top.xi), fmt(preset.xi), *(fmt(cell.xi) for cell in rules), *ratios])
+            ratio = cell.xi.value / top.xi.value if top.xi.value else math.nan
+            ratios.setdefault((SUITE[c], rule), []).append((ratio, cell.xi.value > preset.xi.value))
+            shares.append(f"{ratio:.2f}")
+        rows.append([name(c), SUITE[c], b.k, fmt(top.xi), fmt(preset.xi), *(fmt(cell.xi) for cell in rules), *shares])
     for rule in RULES:
         for g in GROUPS:
             found.claims.append(claim(
@@ -157,10 +160,23 @@ def check(data: Data[Point]) -> Findings:
                 f"better in {wins}, worse in {losses}, within noise in {len(beat[rule, g]) - wins - losses} "
                 f"of {len(beat[rule, g])}",
             ))  # fmt: skip
-    found.table = table(["condition", "group", "best fixed k", "Ξ best k (fresh)", f"Ξ k={PRESET_K} (fresh)",
-                         *(f"Ξ {rule} (fresh)" for rule in RULES), *(f"{rule} / best" for rule in RULES)],
-                        rows)  # fmt: skip
+    found.table = [*by_departure(ratios), "", *table(
+        ["condition", "group", "best fixed k", "Ξ best k (fresh)", f"Ξ k={PRESET_K} (fresh)",
+         *(f"Ξ {rule} (fresh)" for rule in RULES), *(f"{rule} / best" for rule in RULES)], rows,
+    )]  # fmt: skip
     return found
+
+
+def by_departure(ratios: dict[tuple[str, str], list[tuple[float, bool]]]) -> list[str]:
+    """Per departure and rule: min and mean of Xi / Xi of the best fixed k, and how many conditions are at
+    >= GOAL and above k = 14 (point estimates, on the fresh replicas)."""
+    rows = []
+    for (departure, rule), values in ratios.items():
+        share = [r for r, _ in values]
+        rows.append([departure, rule, len(values), f"{min(share):.2f}", f"{sum(share) / len(share):.2f}",
+                     sum(r >= GOAL for r in share), sum(above for _, above in values)])  # fmt: skip
+    return table(["departure", "rule", "conditions", "min / best", "mean / best", f">= {GOAL:.2f}",
+                  f"above k = {PRESET_K}"], rows)  # fmt: skip
 
 
 def _share(wins: int, total: int) -> Estimate:
