@@ -510,17 +510,17 @@ def test_engagement_grows_k_while_fewer_buoys_track_than_wanted() -> None:
     """Nobody of 1 + 3 tracks: share 0; running 0.33 - 0.05 * 0.33 = 0.3135, in sight 1 - 0.05 = 0.95,
     wanted 0.33, so kappa 10 * (1 + 0.02 * 0.0165) = 10.0033."""
     params = AgentParams(adapt="engagement")
-    state = agent(kappa=10.0, engagement=0.33, in_sight=1.0)
+    state = agent(kappa=10.0, engagement=0.33, in_sight=1.0)  # within anchored's default band [8, 18]
     after = adapt_k(state, None, 5, [searcher(1), searcher(2), searcher(3)], False, params, 49)
     assert after.engagement == pytest.approx(0.3135) and after.in_sight == pytest.approx(0.95)
     assert after.kappa == pytest.approx(10.0033)
     assert adapt_k(state, None, 5, [searcher(1), searcher(2), searcher(3)], False, replace(params, adapt="anchored"),
-                   49) == after  # within the band [6, 24] around k_ref = 12 the rules agree  # fmt: skip
+                   49) == after  # within the band around k_ref = 12 the rules agree  # fmt: skip
 
 
 def test_anchored_keeps_k_within_its_band_around_the_reference_k() -> None:
     """One target in sight: k_ref 12, band x/÷ 2: a kappa of 30 is held at 24, one of 3 at 6."""
-    anchored, engagement = AgentParams(adapt="anchored"), AgentParams(adapt="engagement")
+    anchored, engagement = AgentParams(adapt="anchored", adapt_band=2.0), AgentParams(adapt="engagement")
     high, low = agent(kappa=30.0, engagement=0.33, in_sight=1.0), agent(kappa=3.0, engagement=0.33, in_sight=1.0)
     assert adapt_k(high, None, 5, [searcher(1)], False, anchored, 49).kappa == 24.0
     assert adapt_k(high, None, 5, [searcher(1)], False, engagement, 49).kappa > 30.0
@@ -533,7 +533,7 @@ def test_the_reference_k_falls_with_the_targets_in_sight_and_k_max_still_bounds_
     at 2 * 6.67 = 13.33; and a k_max of 5 below the band wins."""
     heard = [searcher(s, sighting=Sighting(10.0 * s, 0.0, 5), tracking=True) for s in (1, 2, 3)]
     state = agent(kappa=20.0, engagement=0.5, in_sight=3.0)
-    params = AgentParams(adapt="anchored")
+    params = AgentParams(adapt="anchored", adapt_k_fall=0.4, adapt_band=2.0)
     after = adapt_k(state, None, 5, heard, True, params, 49)
     assert after.in_sight == 3.0 and after.kappa == pytest.approx(2 * 12.0 / 1.8)
     assert adapt_k(state, None, 5, heard, True, params, 5).kappa == 5.0

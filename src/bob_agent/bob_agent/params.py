@@ -43,9 +43,9 @@ class AgentParams:
                               low_open=True)  # fmt: skip
     adapt_gain: float = param(0.02, "engagement: relative change of k per step and unit of share error", low=0.0)
     adapt_k_ref: float = param(12.0, "anchored: the reference k with one target in sight", low=1.0)
-    adapt_k_fall: float = param(0.4, "anchored: the reference k is divided by 1 + this per further target in sight",
+    adapt_k_fall: float = param(0.2, "anchored: the reference k is divided by 1 + this per further target in sight",
                                 low=0.0)  # fmt: skip
-    adapt_band: float = param(2.0, "anchored: k stays within the reference k divided or multiplied by this", low=1.0)
+    adapt_band: float = param(1.5, "anchored: k stays within the reference k divided or multiplied by this", low=1.0)
     k_repulsion: int = param(0, "neighbours used for repulsion, nearest first (0: the buoy's own k_i, as before)",
                              low=0)  # fmt: skip
     network: str = param("knn", "knn: a buoy hears its k nearest; symmetric: also every buoy that has it among "
