@@ -69,14 +69,23 @@ uniform_point = compiled()(policy.uniform_point)
 @compiled(inline="always")
 def _repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d2):
     vx = vy = 0.0
-    for q in range(count):
+    if known_d2 is None:
+        for q in range(count):
+            j = index[q]
+            dx = x - src_x[j]
+            dy = y - src_y[j]
+            r = max(math.sqrt(dx * dx + dy * dy), eps)
+            scale = power(strength / r, exponent) / r
+            vx += scale * dx
+            vy += scale * dy
+        return vx, vy
+    for q in range(count):  # apart from the sums, so that it vectorises: sqrt and division 4 at a time
+        r = max(math.sqrt(known_d2[q]), eps)
+        known_d2[q] = power(strength / r, exponent) / r
+    for q in range(count):  # in source order: the sums are the reference's, bit for bit
         j = index[q]
-        dx = x - src_x[j]
-        dy = y - src_y[j]
-        r = max(math.sqrt(dx * dx + dy * dy if known_d2 is None else known_d2[q]), eps)
-        scale = power(strength / r, exponent) / r
-        vx += scale * dx
-        vy += scale * dy
+        vx += known_d2[q] * (x - src_x[j])
+        vy += known_d2[q] * (y - src_y[j])
     return vx, vy
 
 
@@ -84,7 +93,9 @@ def _repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_
 def repulsion(x, y, src_x, src_y, index, count, strength, exponent, eps, known_d2=None):
     """geometry.repulsion from the sources (src_x[j], src_y[j]) for j in index[:count], in that order.
 
-    `known_d2[q]`, when given, is source q's squared distance as already computed (the same bits).
+    `known_d2[q]`, when given, is source q's squared distance as already computed (the same bits). It is
+    used up: overwritten with source q's scale, computed for all sources first in a loop of its own
+    (1.36x the whole step, scripts/bench.py; README, "The batch simulator").
     """
     if exponent == UNROLLED_EXPONENT:
         return _repulsion(x, y, src_x, src_y, index, count, strength, UNROLLED_EXPONENT, eps, known_d2)
@@ -377,7 +388,8 @@ def attraction_velocity(i, a, p, key, t):
 
 @compiled(inline="always")
 def repulsion_velocity(a, k, nbr, nbr_d2, n, snap_x, snap_y, p):
-    """C.4: the adapted radius and the repulsion from the n neighbours."""
+    """C.4: the adapted radius and the repulsion from the n neighbours (their squared distances nbr_d2[:n]
+    are used up)."""
     radius = a.radius
     if not a.tracking and radius < p.r_max:
         radius = radius + p.dr_search
