@@ -33,15 +33,15 @@ class AgentParams:
     speed_rule: str = param("cap", "cap: limit the speed to v_max; normalise: always at v_max", choices=SPEED_RULES)
     adapt: str = param("none", "none: a fixed k; engagement: each agent tunes its own k; anchored: the same, "
                        "within a band around a reference k (docs/ADAPTIVE.md)", choices=ADAPT_RULES)  # fmt: skip
-    adapt_target: float = param(0.33, "engagement: the share of tracking agents it steers k to, with one target "
+    adapt_target: float = param(0.33, "adaptive k: the share of tracking agents it steers k to, with one target "
                                 "in sight", low=0.0, high=1.0)  # fmt: skip
-    adapt_per_target: float = param(0.1, "engagement: how much that share rises per further target in sight",
+    adapt_per_target: float = param(0.1, "adaptive k: how much that share rises per further target in sight",
                                     low=0.0, high=1.0)  # fmt: skip
-    adapt_separation: float = param(2.0, "engagement: sightings farther apart than this are of different targets",
+    adapt_separation: float = param(2.0, "adaptive k: sightings farther apart than this are of different targets",
                                     unit="model units", low=0.0)  # fmt: skip
-    adapt_rate: float = param(0.05, "engagement: weight of the newest step in the running share", low=0.0, high=1.0,
+    adapt_rate: float = param(0.05, "adaptive k: weight of the newest step in the running share", low=0.0, high=1.0,
                               low_open=True)  # fmt: skip
-    adapt_gain: float = param(0.02, "engagement: relative change of k per step and unit of share error", low=0.0)
+    adapt_gain: float = param(0.02, "adaptive k: relative change of k per step and unit of share error", low=0.0)
     adapt_k_ref: float = param(12.0, "anchored: the reference k with one target in sight", low=1.0)
     adapt_k_fall: float = param(0.2, "anchored: the reference k is divided by 1 + this per further target in sight",
                                 low=0.0)  # fmt: skip
