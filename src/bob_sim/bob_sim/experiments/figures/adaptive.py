@@ -27,7 +27,7 @@ FIXED_K = [2, 4, 6, 8, 10, 12, 14, 17, 20, 25]
 PRESET_K = 14
 COMPOSITIONS = [0, 15, 30, 45]  # BoB-1 of 50
 GOAL = 0.95  # of the best fixed k's Xi, in every condition
-FRESH = 6  # fresh replicas of the four valued cells of each condition
+FRESH = 12  # fresh replicas of the four valued cells of each condition
 RULES = ("engagement", "anchored")  # the adaptive rules, in the order they were designed
 GROUPS = ("tuning", "held out", "unseen")
 
