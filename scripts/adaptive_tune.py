@@ -15,10 +15,10 @@ import itertools
 import numpy as np
 
 from bob_sim.engine.batch import BatchSimulation
-from bob_sim.experiments.figures.adaptive import FIXED_K, SUITE
+from bob_sim.experiments.figures import adaptive
 from bob_sim.scenario.loading import load_scenario
 
-TUNING = [c for c, group in SUITE.items() if group == "tuning"]
+TUNING = list(adaptive.TUNING)
 
 
 def xi(condition, rule: dict, args: argparse.Namespace) -> float:
@@ -47,8 +47,8 @@ def main() -> None:
     parser.add_argument("--band", type=float, nargs="+", default=[1.5, 2.0, 3.0])
     args = parser.parse_args()
     print(f"{len(TUNING)} tuning conditions, {args.steps:,} steps, {args.replicas} replicas, seed {args.seed}")
-    fixed = {k: [xi(c, {"fleet.k": k}, args) for c in TUNING] for k in FIXED_K}
-    best = [max(fixed[k][i] for k in FIXED_K) for i in range(len(TUNING))]
+    fixed = {k: [xi(c, {"fleet.k": k}, args) for c in TUNING] for k in adaptive.FIXED_K}
+    best = [max(fixed[k][i] for k in adaptive.FIXED_K) for i in range(len(TUNING))]
 
     def ratios(values: list[float]) -> list[float]:
         return [v / b if b else 0.0 for v, b in zip(values, best, strict=True)]
