@@ -1,6 +1,6 @@
 """The batch kernels of an earlier git revision, loaded for benchmarks only (nothing of them is kept).
 
-Used by scripts/bench.py and scripts/bench_reproduce.py (`--old REV`) to time today's engine against
+Used by scripts/bench.py and scripts/bench_reproduce.py (both `--old REV`) to time today's engine against
 an earlier one in the same command. It fits revisions whose kernels take one `order` array per agent
 (as of bac3a33, the engine before issue 11's speed-up).
 """
