@@ -37,6 +37,15 @@ class StopFlag:
         self.stopped = True
 
 
+def matched_by(node: Node, publisher: Publisher, reader: str) -> bool:
+    """Whether node `reader` subscribes to `publisher`'s topic and every subscription `node` knows of has
+    matched the publisher (a reader that sees the publisher may not be matched by it yet: VOLATILE
+    samples published before that are lost to it)."""
+    subscriptions = node.get_subscriptions_info_by_topic(publisher.topic_name)
+    known = any(info.node_name == reader for info in subscriptions)
+    return known and publisher.get_subscription_count() >= len(subscriptions)
+
+
 def wait_for_acks(publishers: Iterable[Publisher], seconds: float) -> None:
     """Let every reader acknowledge what the publishers sent, before the process exits (a reader was
     seen to miss the last messages otherwise); bounded, as a dead node's reader never acknowledges."""

@@ -4,6 +4,10 @@ Step t is recorded once the snapshot of its start (/swarm/agents, /swarm/targets
 buoys recorded at it (/swarm/modes, relayed from their beacons) have all arrived; a dead buoy
 (mode 255) neither covers nor counts. Running values go to /metrics/xi and /metrics/theta, progress
 to stdout as JSON lines, and a summary to `out_file` when the run ends.
+
+With `value_reader` (bob-fleet --record: the recorder), the values are held until that node's
+subscriptions have been matched by this node's publishers, then sent in order: the topics are VOLATILE,
+so a value sent before the match would be lost to it, although it already sees the publishers.
 """
 
 import json
@@ -31,7 +35,9 @@ PARAMETERS = {
     "out_file": Param("", "where to write the summary JSON"),
     "progress_every": Param(1.0, "seconds between progress events", unit="s", low=0.05, high=3600.0),
     "agents": Param(0, "buoys whose rejection counts (/bob_<i>/rejected) go into the summary", low=0),
+    "value_reader": Param("", "a node that must get every value: they wait until it is matched (--record: recorder)"),
 }
+MATCH_POLL_S = 0.02  # how often held values check whether `value_reader` has been matched
 PARTS = ("agents", "targets", "modes")
 
 
@@ -49,11 +55,14 @@ class MetricsNode(Node):
         # run's worth of later steps wait, then they count as a backlog).
         self.inputs = StepAssembly(PARTS, self.rejected, max_pending=self.steps, in_order=True)
         self.last_progress = 0.0
-        self.finished = False
+        self.summarised = False
         self.last = 0
         qos = topics.SNAPSHOT_QOS
         self.xi_pub = self.create_publisher(Float64, topics.METRICS_XI, qos)
         self.theta_pub = self.create_publisher(Float64, topics.METRICS_THETA, qos)
+        self.value_reader = value["value_reader"]
+        self.held: list[tuple[float, float]] = []  # (xi, theta) of each step not yet sent, in order
+        self.match_poll = self.create_timer(MATCH_POLL_S, self.send_held) if self.value_reader else None
         self.create_subscription(PoseArray, topics.SWARM_AGENTS, lambda m: self.on_snapshot("agents", m), qos)
         self.create_subscription(PoseArray, topics.SWARM_TARGETS, lambda m: self.on_snapshot("targets", m), qos)
         self.create_subscription(UInt32MultiArray, topics.SWARM_MODES, self.on_modes, qos)
@@ -102,20 +111,39 @@ class MetricsNode(Node):
         live = [p for p, mode in zip(agents, modes, strict=False) if mode != topics.DEAD]
         covered = coverage(live, targets, self.radius)
         self.metrics.record(covered, [mode == topics.TRACK for mode in modes if mode != topics.DEAD])
-        self.xi_pub.publish(Float64(data=self.metrics.xi))
-        self.theta_pub.publish(Float64(data=self.metrics.theta))
+        self.held.append((self.metrics.xi, self.metrics.theta))
+        self.send_held()
         now = time.monotonic()
         if now - self.last_progress >= self.progress_every or self.last == self.steps:
             self.last_progress = now
             emit(Event.METRICS, step=self.last, xi=self.metrics.xi, theta=self.metrics.theta)
         if self.last == self.steps:
             self.finish()
+
+    def send_held(self) -> None:
+        """Publish the held values, once `value_reader` (if any) has been matched by both publishers."""
+        if self.match_poll is not None:
+            if not all(spinning.matched_by(self, pub, self.value_reader) for pub in (self.xi_pub, self.theta_pub)):
+                return
+            self.match_poll.cancel()
+            self.match_poll = None
+        for xi, theta in self.held:
+            self.xi_pub.publish(Float64(data=xi))
+            self.theta_pub.publish(Float64(data=theta))
+        sent_last = bool(self.held) and self.last == self.steps
+        self.held.clear()
+        if sent_last:
             spinning.wait_for_acks((self.xi_pub, self.theta_pub), 1.0)  # e.g. bob-fleet --record's recorder
 
+    @property
+    def finished(self) -> bool:
+        """The summary is written and every value sent: the process may end."""
+        return self.summarised and not self.held
+
     def finish(self) -> None:
-        if self.finished:
+        if self.summarised:
             return
-        self.finished = True
+        self.summarised = True
         summary = {
             "xi": self.metrics.xi,
             "theta": self.metrics.theta,

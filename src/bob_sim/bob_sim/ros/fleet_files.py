@@ -59,6 +59,7 @@ def node_parameters(
         "window": sc.run.window,
         "out_file": str(run_dir / "metrics.json"),
         "agents": sc.agents,  # whose rejection counts it collects
+        "value_reader": "recorder" if record else "",  # the bag gets every value
     }
     for m in range(sc.target_count):
         setup = TargetSetup(target_id=m, seed=sc.run.seed, arena=sc.world.arena)

@@ -23,7 +23,6 @@ from pathlib import Path
 
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
 from rclpy.node import Node
-from rclpy.publisher import Publisher
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, UInt32MultiArray
 
@@ -107,15 +106,9 @@ class WorldNode(Node):
         readers = [(pub, self.settings.snapshot_reader) for pub in snapshots]
         readers.append((self.clock_pub, self.settings.clock_reader))
         for pub, reader in readers:
-            if reader and not self._matched_by(pub, reader) and pub.topic_name not in unmatched:
+            if reader and not spinning.matched_by(self, pub, reader) and pub.topic_name not in unmatched:
                 unmatched.append(pub.topic_name)
         return unmatched
-
-    def _matched_by(self, pub: Publisher, reader: str) -> bool:
-        """Whether node `reader` subscribes to `pub`'s topic and every known subscription has matched it."""
-        subscriptions = self.get_subscriptions_info_by_topic(pub.topic_name)
-        known = any(info.node_name == reader for info in subscriptions)
-        return known and pub.get_subscription_count() >= len(subscriptions)
 
     # ---- inputs ----
 
