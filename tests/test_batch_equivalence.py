@@ -147,6 +147,10 @@ SEA = {
         {"agents": 16, "k": 5, "arena": 7.0, "targets.count": 2, "radio.loss": 0.3, "radio.delay": 2,
          "radio.max_age": 3},
     ),
+    "loss alone, beacons of the step only": ("evasive", {"agents": 16, "k": 5, "arena": 7.0, "radio.loss": 0.3}),
+    "loss with held beacons, no delay": (
+        "evasive", {"agents": 16, "k": 5, "arena": 7.0, "radio.range": 3.0, "radio.loss": 0.3, "radio.max_age": 2}
+    ),
     "delay longer than max_age": ("evasive", {"agents": 12, "k": 4, "arena": 6.0, "radio.delay": 3}),
     "noisy pose, missed and noisy detections, J=3": (
         "evasive",

@@ -45,18 +45,26 @@ def test_neighbour_search_equals_a_full_sort_whatever_list_it_starts_from(seed: 
 
 @pytest.mark.parametrize("grid", [False, True])
 @pytest.mark.parametrize("seed", range(4))
-def test_the_sea_selection_equals_a_full_sort_whatever_its_guess(seed: int, grid: bool) -> None:
+def test_the_sea_selection_equals_a_full_sort_whatever_its_guess_and_list_before(seed: int, grid: bool) -> None:
     rng = np.random.default_rng(seed)
     x, y = positions(rng, 30, grid)
     heard = np.sort(rng.choice(np.arange(1, 30), size=rng.integers(1, 29), replace=False))  # agent 0 hears these
-    d2 = (x[heard] - x[0]) ** 2 + (y[heard] - y[0]) ** 2
+    d2_of = np.full(30, np.inf)
+    d2_of[heard] = (x[heard] - x[0]) ** 2 + (y[heard] - y[0]) ** 2
+    unheard = [j for j in range(1, 30) if j not in heard]
     for k in (1, 5, 14, 40):
-        expected = sorted(heard, key=lambda j: (d2[list(heard).index(j)], j))[:k]
-        kth = sorted(d2)[min(k, len(d2)) - 1]
-        for bound in (0.0, kth / 2, kth, kth * 2, np.inf):
-            nbr, nbr_d2 = np.zeros(30, np.int64), np.zeros(30)
-            n = sea.nearest(heard.astype(np.int64), d2, len(heard), k, nbr, nbr_d2, bound)
-            assert list(nbr[:n]) == expected, (k, bound)
+        expected = sorted(heard, key=lambda j: (d2_of[j], j))[:k]
+        kth = sorted(d2_of[heard])[min(k, len(heard)) - 1]
+        befores = [[], expected, expected[::-1], list(rng.permutation(heard)[: k + 3]), unheard[:k] + expected[:2]]
+        for before in befores:
+            for bound in (0.0, kth / 2, kth, kth * 2, np.inf):
+                nbr, nbr_d2, listed = np.zeros(30, np.int64), np.zeros(30), np.zeros(30, np.bool_)
+                row = np.array(before + [0] * (30 - len(before)), np.int64)
+                n = sea.nearest(
+                    heard.astype(np.int64), len(heard), d2_of, k, row, len(before), nbr, nbr_d2, bound, listed
+                )
+                assert list(nbr[:n]) == expected, (k, bound, before)
+                assert not listed.any()
 
 
 def test_neighbour_search_follows_moving_agents_from_last_steps_list() -> None:

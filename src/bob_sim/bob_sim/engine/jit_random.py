@@ -35,10 +35,21 @@ def stream_id(kind: np.uint64, index: int) -> np.uint64:
     return (kind << _S32) | np.uint64(index)
 
 
+@compiled(inline="always")
+def stream_at(key: np.uint64, stream: np.uint64, step: int) -> np.uint64:
+    """The hash that every draw of `stream` at `step` starts from: computed once, it serves many draws."""
+    h = mix64(np.uint64(key) ^ mix64(np.uint64(stream) + _G1))
+    return mix64(h ^ mix64(np.uint64(step) + _G2))
+
+
+@compiled(inline="always")
+def uniform_at(start: np.uint64, draw: int) -> float:
+    """U[0, 1) for draw `draw` of the stream and step that `start` (from stream_at) stands for."""
+    h = mix64(start ^ mix64(np.uint64(draw) + _G3))
+    return float(h >> _S11) * _UNIT
+
+
 @compiled()
 def uniform(key: np.uint64, stream: np.uint64, step: int, draw: int) -> float:
     """U[0, 1) for draw `draw` of `stream` at `step` (arguments cast so int64 never mixes in)."""
-    h = mix64(np.uint64(key) ^ mix64(np.uint64(stream) + _G1))
-    h = mix64(h ^ mix64(np.uint64(step) + _G2))
-    h = mix64(h ^ mix64(np.uint64(draw) + _G3))
-    return float(h >> _S11) * _UNIT
+    return uniform_at(stream_at(key, stream, step), draw)

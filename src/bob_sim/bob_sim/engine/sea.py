@@ -4,9 +4,10 @@ The compiled twin of bob_sim.world.sensing (noisy poses, missed and noisy detect
 (range, loss, delay) and bob_agent.buoy (beacons held for max_age, the adaptive k), in the same
 floating-point operation order, reusing the ideal step's phase helpers (bob_sim.engine.kernels).
 
-Beacons live in float tables of FIELDS x recipient x sender: `held`, each recipient's newest beacon of
-each sender, and `flight`, one such table per arrival step (a ring of delay + 1). An agent's record
-holds its perceived position from phase B to its decision, and its true position otherwise.
+A step's beacons are one float table of FIELDS x sender. With a delay or held beacons (max_age > 0) they
+go through tables of FIELDS x recipient x sender: `held`, each recipient's newest beacon of each sender,
+and `flight`, one such table per arrival step (a ring of delay + 1). An agent's record holds its
+perceived position from phase B to its decision, and its true position otherwise.
 """
 
 import math
@@ -16,7 +17,7 @@ from numba import prange
 
 from bob_interfaces import randomness
 from bob_sim.engine.compiled import compiled
-from bob_sim.engine.jit_random import AGENT_NOISE, LINK, stream_id, uniform
+from bob_sim.engine.jit_random import AGENT_NOISE, LINK, stream_at, stream_id, uniform, uniform_at
 from bob_sim.engine.kernels import (
     NO_SIGHTING,
     attraction_velocity,
@@ -85,37 +86,52 @@ def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
 
 
 @compiled(_nrt=False)
-def deliver(agents, true_x, true_y, recorded, held, flight, p, key, t):
-    """Phase C's radio: send each beacon of step t to every recipient in range (true positions), lose it
-    or delay it by the recipient's LINK draws, then hold what arrives at step t (newest of a sender wins)."""
-    n = agents.shape[0]
+def beacons_now(agents, recorded, t, now):
+    """Phase C's beacons of step t, one column per sender in `now`: its perceived position, its own
+    sighting and the mode it recorded at the step's start."""
+    for j in range(agents.shape[0]):
+        a = agents[j]
+        now[STEP, j] = t
+        now[X, j], now[Y, j] = a.x, a.y
+        now[ST, j] = a.st if a.has_sighting else NO_SIGHTING
+        now[SX, j], now[SY, j] = a.sx, a.sy
+        now[MODE, j] = recorded[j]
+
+
+@compiled(inline="always")
+def hear(i, true_x, true_y, p, key, t, steps):
+    """Which beacons of step t reach recipient i (in range by true positions, and not lost by its LINK
+    draws): steps[j] = t for each sender j heard, NONE for the others and for i itself."""
+    start = stream_at(key, stream_id(LINK, i), t)
+    for j in range(steps.shape[0]):
+        heard = j != i
+        if heard and p.radio_range >= 0.0:
+            dx = true_x[j] - true_x[i]
+            dy = true_y[j] - true_y[i]
+            heard = dx * dx + dy * dy <= p.radio_range * p.radio_range
+        if heard and p.loss > 0.0:
+            heard = not uniform_at(start, 2 * j) < p.loss
+        steps[j] = t if heard else NONE
+
+
+@compiled(_nrt=False)
+def deliver(now, true_x, true_y, held, flight, p, key, t, steps):
+    """Phase C's radio with held or delayed beacons: each beacon heard goes into the recipient's held table,
+    or with a delay (its LINK draw) into the table of its arrival step; then what arrives at step t is held
+    (the newest of a sender wins)."""
+    n = now.shape[1]
     slots = flight.shape[0]
-    lossless = p.loss == 0.0 and slots == 1
     for i in range(n):
-        stream = stream_id(LINK, i)
+        hear(i, true_x, true_y, p, key, t, steps)
+        start = stream_at(key, stream_id(LINK, i), t)
         for j in range(n):
-            if j == i:
+            if steps[j] == NONE:
                 continue
-            if p.radio_range >= 0.0:
-                dx = true_x[j] - true_x[i]
-                dy = true_y[j] - true_y[i]
-                if dx * dx + dy * dy > p.radio_range * p.radio_range:
-                    continue
-            if lossless:  # it arrives now, the newest of its sender
-                table = held
-            elif uniform(key, stream, t, 2 * j) < p.loss:
-                continue
-            elif slots == 1:  # no delay: its draw would be 0 whatever it is
-                table = flight[0]
-            else:
-                table = flight[(t + int(uniform(key, stream, t, 2 * j + 1) * slots)) % slots]
-            a = agents[j]
-            table[STEP, i, j] = t
-            table[X, i, j], table[Y, i, j] = a.x, a.y
-            table[ST, i, j] = a.st if a.has_sighting else NO_SIGHTING
-            table[SX, i, j], table[SY, i, j] = a.sx, a.sy
-            table[MODE, i, j] = recorded[j]
-    if lossless:
+            # without a delay it arrives now, the newest of its sender
+            table = held if slots == 1 else flight[(t + int(uniform_at(start, 2 * j + 1) * slots)) % slots]
+            for f in range(FIELDS):
+                table[f, i, j] = now[f, j]
+    if slots == 1:
         return
     arriving = flight[t % slots]
     for i in range(n):
@@ -138,61 +154,88 @@ def counts_as_new(sx, sy, seen_x, seen_y, count, separation):
 
 
 @compiled(inline="always")
-def usable(a, held, i, p, t, seen_st, seen_x, seen_y, cand, cand_d2):
-    """The beacons agent i holds at most max_age old (older ones are forgotten), their senders and squared
-    perceived distances into cand[:m] in sender order; a held sighting older than t_mem reads as none
-    in seen_st. Returns (m, how many of them recorded tracking, how many targets they and the agent
-    have in sight now)."""
+def usable(a, steps, beacons, p, t, seen_st, seen_x, seen_y, cand, d2_of):
+    """The beacons an agent holds at most max_age old (older ones are forgotten: their steps set to NONE):
+    steps[j] is the step of sender j's beacon, beacons[:, j] the beacon. Their senders go into cand[:m] in
+    sender order, their squared perceived distances into d2_of (inf for the others); a held sighting older
+    than t_mem reads as none in seen_st. Returns (m, how many of them recorded tracking, how many targets
+    they and the agent have in sight now)."""
     x, y = a.x, a.y
     m = engaged = in_sight = 0
     if a.has_sighting and a.st == t:
         seen_x[0], seen_y[0] = a.sx, a.sy
         in_sight = 1
-    for j in range(held.shape[2]):
-        step = held[STEP, i, j]
+    for j in range(steps.shape[0]):
+        step = steps[j]
         if step == NONE:
+            d2_of[j] = math.inf
             continue
         if t - step > p.max_age:
-            held[STEP, i, j] = NONE
+            steps[j] = NONE
+            d2_of[j] = math.inf
             continue
-        engaged += held[MODE, i, j] != 0.0
-        st = held[ST, i, j]
+        engaged += beacons[MODE, j] != 0.0
+        st = beacons[ST, j]
         seen_st[j] = st if st != NO_SIGHTING and t - st <= p.t_mem else NO_SIGHTING
         if seen_st[j] == step and counts_as_new(
-            held[SX, i, j], held[SY, i, j], seen_x, seen_y, in_sight, p.adapt_separation
+            beacons[SX, j], beacons[SY, j], seen_x, seen_y, in_sight, p.adapt_separation
         ):
-            seen_x[in_sight], seen_y[in_sight] = held[SX, i, j], held[SY, i, j]
+            seen_x[in_sight], seen_y[in_sight] = beacons[SX, j], beacons[SY, j]
             in_sight += 1
-        dx = held[X, i, j] - x
-        dy = held[Y, i, j] - y
+        dx = beacons[X, j] - x
+        dy = beacons[Y, j] - y
         cand[m] = j
-        cand_d2[m] = dx * dx + dy * dy
+        d2_of[j] = dx * dx + dy * dy
         m += 1
     return m, engaged, in_sight
 
 
 @compiled(inline="always")
-def nearest(cand, cand_d2, m, k, nbr, nbr_d2, bound):
-    """K_i: the min(k, m) candidates nearest by (squared distance, sender) into nbr[:n]; returns n.
+def nearer(d2, j, than_d2, than):
+    """Whether (d2, j) comes before (than_d2, than): nearer, or as near with a lower index."""
+    return d2 < than_d2 or (d2 == than_d2 and j < than)
 
-    The candidates come in sender order. `bound` guesses the k-th squared distance: when at least k
-    candidates lie within it, only those are sorted in; otherwise all are. Any guess gives the same answer.
+
+@compiled(inline="always")
+def consider(j, d2, n, k, nbr, nbr_d2):
+    """Put sender j into the sorted list nbr[:n] of at most k if it belongs there; returns the new n."""
+    if n < k:
+        insert(nbr, nbr_d2, n, j, d2)
+        return n + 1
+    if nearer(d2, j, nbr_d2[k - 1], nbr[k - 1]):
+        insert(nbr, nbr_d2, k - 1, j, d2)
+    return n
+
+
+@compiled(inline="always")
+def nearest(cand, m, d2_of, k, before, count, nbr, nbr_d2, bound, listed):
+    """K_i: the min(k, m) candidates cand[:m] (senders, whose squared distances are d2_of[j]) nearest by
+    (squared distance, sender), into nbr[:n]; returns n.
+
+    `bound` guesses the k-th squared distance: when at least k candidates lie within it, only those are
+    sorted in; otherwise all are. before[:count], the agent's list of the step before, goes in first
+    (those of it still candidates): nearly in order already, each costs about one comparison. Any guess
+    and any list before give the same answer.
     """
     within = 0
     for q in range(m):
-        within += cand_d2[q] <= bound
+        within += d2_of[cand[q]] <= bound
     if within < k:
         bound = math.inf
     n = 0
+    for q in range(count):
+        j = before[q]
+        d2 = d2_of[j]
+        if d2 < math.inf and d2 <= bound:
+            n = consider(j, d2, n, k, nbr, nbr_d2)
+            listed[j] = True
     for q in range(m):
-        d2 = cand_d2[q]
-        if d2 > bound:
-            continue
-        if n < k:
-            insert(nbr, nbr_d2, n, cand[q], d2)
-            n += 1
-        elif d2 < nbr_d2[k - 1]:  # senders come in order: a tie never displaces
-            insert(nbr, nbr_d2, k - 1, cand[q], d2)
+        j = cand[q]
+        d2 = d2_of[j]
+        if not listed[j] and d2 <= bound:
+            n = consider(j, d2, n, k, nbr, nbr_d2)
+    for q in range(count):
+        listed[before[q]] = False
     return n
 
 
@@ -213,45 +256,81 @@ def adapt_k(a, heard, engaged, in_sight, recorded, p):
     a.in_sight = sighted
 
 
+@compiled(inline="always")
+def decide(i, a, steps, beacons, agent_k, agent_vmax, true_x, true_y, recorded_i, p, key, t, work):
+    """Agent i's phase C from the beacons it holds (see `usable`), and its move (phase D)."""
+    seen_st, seen_x, seen_y, nbr, nbr_d2, cand, d2_of, bound = work[3:11]
+    lists, counts, listed = work[17:]
+    k = math.floor(a.kappa + 0.5) if p.adapt else agent_k[i]
+    kr = repulsion_k(k, p)
+    wanted = listed_k(k, p)
+    heard, engaged, in_sight = usable(a, steps, beacons, p, t, seen_st, seen_x, seen_y, cand, d2_of)
+    n = nearest(cand, heard, d2_of, wanted, lists[i], counts[i], nbr, nbr_d2, bound[i], listed)
+    bound[i] = BOUND_MARGIN * nbr_d2[n - 1] if 0 < n == wanted else math.inf
+    for q in range(n):
+        lists[i, q] = nbr[q]
+    counts[i] = n
+    share(a, nbr, min(n, k), seen_st, beacons[SX], beacons[SY])
+    ax, ay = attraction_velocity(i, a, p, key, t)
+    radius, rx, ry = repulsion_velocity(a, kr, nbr, nbr_d2, min(n, kr), beacons[X], beacons[Y], p)
+    if p.adapt:
+        adapt_k(a, heard, engaged, in_sight, recorded_i, p)
+    a.x, a.y = true_x[i], true_y[i]  # the world moves the true position
+    move(a, ax + rx, ay + ry, radius, agent_vmax[i], p)
+
+
 @compiled(_nrt=False)
 def step_replica(agents, targets, agent_k, agent_vmax, p, key, t, held, flight, work):
-    """One step of one replica at sea; returns (#targets covered, #agents tracking as recorded)."""
-    true_x, true_y, recorded, seen_st, seen_x, seen_y, nbr, nbr_d2, cand, cand_d2, bound, contact, tx0, ty0, near = work
+    """One step of one replica at sea; returns (#targets covered, #agents tracking as recorded).
+
+    Without delay or held beacons (max_age 0) an agent uses only the beacons of step t that reach it, so
+    they are read straight from this step's beacons (`beacons_now`) instead of through the held tables."""
+    true_x, true_y, recorded = work[:3]
+    now, steps, contact, tx0, ty0, near = work[11:17]
     for j in range(agents.shape[0]):
         true_x[j] = agents[j].x
         true_y[j] = agents[j].y
     covered = step_targets(targets, true_x, true_y, p, key, t, contact, tx0, ty0, near)
     tracking = perceive(agents, targets, true_x, true_y, recorded, p, key, t)
-    deliver(agents, true_x, true_y, recorded, held, flight, p, key, t)
-    for i in range(agents.shape[0]):
-        a = agents[i]
-        k = math.floor(a.kappa + 0.5) if p.adapt else agent_k[i]
-        kr = repulsion_k(k, p)
-        wanted = listed_k(k, p)
-        heard, engaged, in_sight = usable(a, held, i, p, t, seen_st, seen_x, seen_y, cand, cand_d2)
-        n = nearest(cand, cand_d2, heard, wanted, nbr, nbr_d2, bound[i])
-        bound[i] = BOUND_MARGIN * nbr_d2[n - 1] if 0 < n == wanted else math.inf
-        share(a, nbr, min(n, k), seen_st, held[SX, i], held[SY, i])
-        ax, ay = attraction_velocity(i, a, p, key, t)
-        radius, rx, ry = repulsion_velocity(a, kr, nbr, nbr_d2, min(n, kr), held[X, i], held[Y, i], p)
-        if p.adapt:
-            adapt_k(a, heard, engaged, in_sight, recorded[i], p)
-        a.x, a.y = true_x[i], true_y[i]  # the world moves the true position
-        move(a, ax + rx, ay + ry, radius, agent_vmax[i], p)
+    beacons_now(agents, recorded, t, now)
+    if p.max_age == 0 and flight.shape[0] == 1:
+        for i in range(agents.shape[0]):
+            hear(i, true_x, true_y, p, key, t, steps)
+            decide(i, agents[i], steps, now, agent_k, agent_vmax, true_x, true_y, recorded[i], p, key, t, work)
+    else:
+        deliver(now, true_x, true_y, held, flight, p, key, t, steps)
+        for i in range(agents.shape[0]):
+            decide(
+                i,
+                agents[i],
+                held[STEP, i],
+                held[:, i],
+                agent_k,
+                agent_vmax,
+                true_x,
+                true_y,
+                recorded[i],
+                p,
+                key,
+                t,
+                work,
+            )
     return covered, tracking
 
 
 @compiled()
 def make_work(n_agents, n_targets):
     """Per-replica scratch: true positions, recorded modes, usable sightings, the targets in sight, K_i,
-    the usable beacons' senders and distances, each agent's guess of its k-th distance, contacts,
-    targets' starts."""
+    the usable beacons' senders and distances, each agent's guess of its k-th distance, this step's
+    beacons and which of them one recipient hears, contacts, targets' starts, each agent's K_i of the
+    step before, and marks of its members."""
+    n = n_agents
     return (
-        np.empty(n_agents), np.empty(n_agents), np.zeros(n_agents, np.bool_), np.empty(n_agents),
-        np.empty(n_agents + 1), np.empty(n_agents + 1), np.empty(n_agents, np.int64), np.empty(n_agents),
-        np.empty(n_agents, np.int64), np.empty(n_agents), np.full(n_agents, math.inf),
-        np.empty(n_agents, np.int64),
-        np.empty(n_targets), np.empty(n_targets), np.empty(n_targets, np.int64),
+        np.empty(n), np.empty(n), np.zeros(n, np.bool_), np.empty(n), np.empty(n + 1), np.empty(n + 1),
+        np.empty(n, np.int64), np.empty(n), np.empty(n, np.int64), np.empty(n), np.full(n, math.inf),
+        np.empty((FIELDS, n)), np.empty(n),
+        np.empty(n, np.int64), np.empty(n_targets), np.empty(n_targets), np.empty(n_targets, np.int64),
+        np.empty((n, n), np.int64), np.zeros(n, np.int64), np.zeros(n, np.bool_),
     )  # fmt: skip
 
 
