@@ -118,6 +118,8 @@ def test_a_claim_needs_every_test_and_fails_on_any_against() -> None:
     assert decide([Comparison(up), Comparison(unsure), Comparison(down)]) is Verdict.NOT_SUPPORTED
     assert decide([]) is Verdict.UNDECIDED
     assert tally([Comparison(up), Comparison(down, label="J=2")]) == "1 of 2 tests hold, 1 against (J=2)"
+    mixed = [Comparison(unsure, label="k=3->4"), Comparison(down, label="J=2"), Comparison(unsure, label="k=4->5")]
+    assert tally(mixed) == "0 of 3 tests hold, 1 against (J=2), 2 undecided (k=3->4, k=4->5)"
     assert Verdict.SUPPORTED.negated() is Verdict.NOT_SUPPORTED and Verdict.UNDECIDED.negated() is Verdict.UNDECIDED
 
 

@@ -59,16 +59,16 @@ def decide(tests: Sequence[Comparison]) -> Verdict:
 
 
 def tally(tests: Sequence[Comparison]) -> str:
-    """How the tests came out, naming those against the claim: 'x of n tests hold, y against (...), z undecided'."""
+    """How the tests came out, naming those against the claim: 'x of n tests hold, y against (...), z undecided (...)'."""
     if not tests:
         return "no test is possible on this grid"
     outcomes = [t.outcome(len(tests)) for t in tests]
-    against = [t.label for t, o in zip(tests, outcomes, strict=True) if o is Verdict.NOT_SUPPORTED]
-    undecided = outcomes.count(Verdict.UNDECIDED)
     text = f"{outcomes.count(Verdict.SUPPORTED)} of {len(tests)} tests hold"
-    if against:
-        text += f", {len(against)} against ({', '.join(against[:6])}{', ...' if len(against) > 6 else ''})"
-    return text + (f", {undecided} undecided" if undecided else "")
+    for outcome, word in ((Verdict.NOT_SUPPORTED, "against"), (Verdict.UNDECIDED, "undecided")):
+        labels = [t.label for t, o in zip(tests, outcomes, strict=True) if o is outcome]
+        if labels:
+            text += f", {len(labels)} {word} ({', '.join(labels[:6])}{', ...' if len(labels) > 6 else ''})"
+    return text
 
 
 def within(difference: Estimate | Draws, margin: float, label: str = "") -> list[Comparison]:
