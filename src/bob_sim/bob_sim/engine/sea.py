@@ -101,7 +101,8 @@ def beacons_now(agents, recorded, t, now):
 @compiled(inline="always")
 def hear(i, true_x, true_y, p, key, t, steps):
     """Which beacons of step t reach recipient i (in range by true positions, and not lost by its LINK
-    draws): steps[j] = t for each sender j heard, NONE for the others and for i itself."""
+    draws): steps[j] = t for each sender j heard, NONE for the others and for i itself. Returns the start of
+    i's LINK stream at t, whose odd draws are the delays."""
     start = stream_at(key, stream_id(LINK, i), t)
     for j in range(steps.shape[0]):
         heard = j != i
@@ -112,6 +113,7 @@ def hear(i, true_x, true_y, p, key, t, steps):
         if heard and p.loss > 0.0:
             heard = not uniform_at(start, 2 * j) < p.loss
         steps[j] = t if heard else NONE
+    return start
 
 
 @compiled(_nrt=False)
@@ -122,8 +124,7 @@ def deliver(now, true_x, true_y, held, flight, p, key, t, steps):
     n = now.shape[1]
     slots = flight.shape[0]
     for i in range(n):
-        hear(i, true_x, true_y, p, key, t, steps)
-        start = stream_at(key, stream_id(LINK, i), t)
+        start = hear(i, true_x, true_y, p, key, t, steps)
         for j in range(n):
             if steps[j] == NONE:
                 continue
