@@ -77,6 +77,7 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
     assert "µs per step, CPU time of the runs)" in text  # load-independent costs
     assert "Load average on the machine at the start and end of the invocations that ran it: " in text
     assert text.count("Rows from code version 0.") == 3
+    assert text.count("Lost runs (Xi below 0.75 of the median of its point's replicas") == 3
     assert not (docs / "REPORT.md").exists()
 
     first_wall = json.loads((out / "memory" / "wall.json").read_text())["wall_s"]

@@ -15,6 +15,7 @@ from pathlib import Path
 from bob_interfaces.validation import check_int
 from bob_sim.experiments import figures as registry
 from bob_sim.experiments.figure import FRESH_FIRST, REPLICAS, Cell, Data, Figure
+from bob_sim.experiments.lost import lost_runs
 from bob_sim.experiments.report import RunInfo, Timing, figures_name, section, write_report
 from bob_sim.experiments.statistics import LEVEL
 from bob_sim.experiments.sweep import MANIFEST, run_sweep
@@ -176,7 +177,8 @@ def reproduce(
     core_s = sum(r["cpu_s"] if cpu else r["elapsed_s"] for r in every)
     versions = tuple(sorted({r["version"] for r in every}))
     timing = Timing(wall, core_s, len(every), settings.steps, workers, "CPU" if cpu else "wall", tuple(loads), versions)
-    return section(figure, mode, found, timing, seed, len(held_out))
+    lost = lost_runs(rows, figure.keys) + lost_runs(fresh_rows, figure.keys)
+    return section(figure, mode, found, timing, seed, len(held_out), lost)
 
 
 def fresh_cells(where: Path, held_out: list[dict], resume: bool) -> list[dict]:

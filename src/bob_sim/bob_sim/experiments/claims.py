@@ -59,7 +59,8 @@ def decide(tests: Sequence[Comparison]) -> Verdict:
 
 
 def tally(tests: Sequence[Comparison]) -> str:
-    """How the tests came out, naming those against the claim: 'x of n tests hold, y against (...), z undecided (...)'."""
+    """How the tests came out, naming those against the claim and those undecided:
+    'x of n tests hold, y against (...), z undecided (...)'."""
     if not tests:
         return "no test is possible on this grid"
     outcomes = [t.outcome(len(tests)) for t in tests]

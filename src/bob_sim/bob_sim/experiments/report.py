@@ -10,12 +10,13 @@ replicas, and a machine-readable cost line.
 import json
 import os
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings
 from bob_sim.experiments.figure import FRESH_FIRST, Figure
+from bob_sim.experiments.lost import FLOOR, LOST_SHARE, LostRun
 from bob_sim.experiments.statistics import DRAWS, LEVEL
 
 BENCH = "full-cost.json"  # written by scripts/bench_reproduce.py into the report directory
@@ -79,7 +80,9 @@ def _list(values: list) -> str:
     return "{" + ", ".join("none" if v is None else str(v) for v in values) + "}"
 
 
-def section(figure: Figure, mode: str, found: Findings, timing: Timing, seed: int, held_out: int) -> str:
+def section(
+    figure: Figure, mode: str, found: Findings, timing: Timing, seed: int, held_out: int, lost: Sequence[LostRun]
+) -> str:
     """The figure's section of the report."""
     settings = figure.settings(mode == "quick")
     pictures = figures_name(mode)
@@ -115,6 +118,8 @@ def section(figure: Figure, mode: str, found: Findings, timing: Timing, seed: in
         "|---|---|---|",
         *(f"| {c.text} | **{c.verdict}** | {c.numbers} |" for c in found.claims),
         "",
+        lost_text(figure, lost, timing.runs),
+        "",
         f"Measured: {timing.wall_s:.0f} s wall (summed over resumed invocations) on {timing.workers} workers, "
         f"{timing.core_s:.0f} core-s of simulation over {timing.runs} runs ({1e6 * per_step:.1f} µs per step, "
         f"{timing.clock} time of the runs{_inflated(timing.clock)}). "
@@ -132,6 +137,20 @@ def section(figure: Figure, mode: str, found: Findings, timing: Timing, seed: in
         "",
     ]
     return "\n".join(lines)
+
+
+def lost_text(figure: Figure, lost: Sequence[LostRun], runs: int) -> str:
+    """The lost runs named, with their Xi against their point's median."""
+    text = (
+        f"Lost runs (Xi below {LOST_SHARE:g} of the median of its point's replicas, at points above Xi = {FLOOR:g}; "
+        f"see [LOST-RUNS.md](LOST-RUNS.md)): {len(lost) or 'none'} of {runs:,}"
+    )
+    named = [
+        ", ".join(f"{key.split('.')[-1]}={run.row[key]}" for key in figure.keys)
+        + f" replica {run.row['replica']} (Xi {run.row['xi']:.3f}, median {run.median:.3f})"
+        for run in lost
+    ]
+    return text + (": " + "; ".join(named) if named else "") + "."
 
 
 def _inflated(clock: str) -> str:

@@ -1,0 +1,116 @@
+"""Replay the lost runs of `bob-sim reproduce` figures and say how each was lost (docs/LOST-RUNS.md).
+
+    .venv/bin/python scripts/lost_runs.py --runs docs/runs-full --out results/lost-runs.jsonl k-sweep theta-xi
+
+A lost run is a replica whose Xi is below 3/4 of the median of its point (`bob_sim.experiments.lost`). Each is
+run again from its sweep's manifest (same configuration, seed and replica key, so the same run), and measured:
+the longest stretch in which no target was covered (in windows of `run.window` steps), and over the last
+`--window` steps the share of buoys held in place (each buoy's positions spread less than 2 v_max), the
+target's heading and the spread of its path across its direction, and its least distance to any buoy.
+One row per lost run, with its seed, full configuration and the code version.
+"""
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from bob_sim.engine.batch import BatchSimulation
+from bob_sim.experiments.lost import lost_runs
+from bob_sim.scenario import load_scenario
+from bob_sim.version import code_version
+
+
+def rows_of(directory: Path) -> list[tuple[dict, dict]]:
+    """(row, manifest) of every run of one sweep directory (a figure's grid or its fresh cells)."""
+    manifest_path, rows_path = directory / "sweep.json", directory / "results.jsonl"
+    if not rows_path.exists():
+        return []
+    manifest = json.loads(manifest_path.read_text())
+    return [(json.loads(line), manifest) for line in rows_path.read_text().splitlines() if line.strip()]
+
+
+def longest_unseen(unseen: np.ndarray) -> tuple[int, int]:
+    """(first window, length) of the longest stretch of windows in which no target was covered."""
+    best, run = (0, 0), 0
+    for index, empty in enumerate(unseen):
+        run = run + 1 if empty else 0
+        if run > best[1]:
+            best = (index - run + 1, run)
+    return best
+
+
+def replay(manifest: dict, row: dict, window: int) -> dict:
+    """Run one row's run again and measure how it was lost."""
+    overrides = {**manifest["overrides"], **manifest["grid"][row["point"]]}
+    scenario = load_scenario(manifest["scenario"], overrides)
+    sim = BatchSimulation(scenario, replicas=1, first_replica=row["replica"])
+    steps = scenario.run.steps
+    sim.advance(steps - window)
+    xs, ys, tx, ty, gap = [], [], [], [], math.inf
+    for _ in range(window):
+        sim.advance(1)
+        a, t = sim.agents[0], sim.targets[0]
+        xs.append(a["x"].copy())
+        ys.append(a["y"].copy())
+        tx.append(t["x"].copy())
+        ty.append(t["y"].copy())
+        for m in range(len(t)):
+            gap = min(gap, float(np.hypot(a["x"] - t["x"][m], a["y"] - t["y"][m]).min()))
+    xs, ys, tx, ty = map(np.array, (xs, ys, tx, ty))
+    spread = np.maximum(xs.max(0) - xs.min(0), ys.max(0) - ys.min(0))
+    start, length = longest_unseen(sim.win_covered[0, : -(-steps // sim.window)] == 0)
+    heading = float(sim.targets[0]["heading"][0])
+    across = min(float(np.ptp(tx[:, 0])), float(np.ptp(ty[:, 0])))  # a straight axis-aligned path: about 0
+    return {
+        "xi": sim.xi_per_replica()[0],
+        "unseen_from_step": start * sim.window,
+        "unseen_steps": length * sim.window,
+        "held_share": float((spread < 2 * sim.agent_vmax).mean()),
+        "target_heading": heading,
+        "target_path_spread_across": across,
+        "least_distance": gap,
+        "seed": scenario.run.seed,
+        "replica": row["replica"],
+        "config": overrides,
+        "version": code_version(),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("figures", nargs="+", help="figure names (directories under --runs)")
+    parser.add_argument("--runs", type=Path, default=Path("docs/runs-full"), help="the reproduce --out directory")
+    parser.add_argument("--out", type=Path, required=True, help="JSONL file to write, one row per lost run")
+    parser.add_argument("--window", type=int, default=1000, help="the last steps measured (default 1000)")
+    args = parser.parse_args()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    with args.out.open("w") as out:
+        for figure in args.figures:
+            for part in ("", "fresh"):
+                pairs = rows_of(args.runs / figure / part)
+                if not pairs:
+                    continue
+                manifest = pairs[0][1]
+                keys = list(manifest["grid"][0])
+                for lost in lost_runs([r for r, _ in pairs], keys):
+                    row = lost.row
+                    record = {"figure": figure, "part": part or "grid", "point": {k: row[k] for k in keys},
+                              "median_xi": lost.median, **replay(manifest, row, args.window)}  # fmt: skip
+                    if not math.isclose(record["xi"], row["xi"], rel_tol=1e-9):
+                        raise SystemExit(f"replay of {figure} {record['point']} replica {row['replica']} gave Xi "
+                                         f"{record['xi']}, the row has {row['xi']}: not the same run")  # fmt: skip
+                    out.write(json.dumps(record) + "\n")
+                    out.flush()
+                    print(f"{figure} {record['point']} replica {row['replica']}: Xi {record['xi']:.3f} "
+                          f"(median {lost.median:.3f}), unseen {record['unseen_steps']:,} steps "
+                          f"from {record['unseen_from_step']:,}, "
+                          f"held {record['held_share']:.2f}, heading {record['target_heading']:.4f}, "
+                          f"path spread across {record['target_path_spread_across']:.2g}, "
+                          f"least distance {record['least_distance']:.2f}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
