@@ -8,6 +8,10 @@ the longest stretch in which no target was covered (in windows of `run.window` s
 `--window` steps the share of buoys held in place (each buoy's positions spread less than 2 v_max), the
 target's heading and the spread of its path across its direction, and its least distance to any buoy.
 One row per lost run, with its seed, full configuration and the code version.
+
+    .venv/bin/python scripts/lost_runs.py --runs docs/runs-full --verdicts k-sweep theta-xi
+
+prints instead each claim whose verdict changes when the lost runs are left out (nothing is run).
 """
 
 import argparse
@@ -18,6 +22,8 @@ from pathlib import Path
 import numpy as np
 
 from bob_sim.engine.batch import BatchSimulation
+from bob_sim.experiments.figure import Data
+from bob_sim.experiments.figures import select
 from bob_sim.experiments.lost import lost_runs
 from bob_sim.scenario import load_scenario
 from bob_sim.version import code_version
@@ -79,13 +85,44 @@ def replay(manifest: dict, row: dict, window: int) -> dict:
     }
 
 
+def verdicts(runs: Path, figure_name: str) -> list[str]:
+    """The claims of one figure whose verdict changes when its lost runs are left out."""
+    figure = select(figure_name)[0]
+    grid, fresh = ([r for r, _ in rows_of(runs / figure_name / part)] for part in ("", "fresh"))
+
+    def found(grid_rows: list[dict], fresh_rows: list[dict]):
+        choice = figure.table(grid_rows)
+        held = set(figure.held_out(choice))
+        return figure.check(
+            Data(choice, figure.table(r for r in fresh_rows if figure.point(*(r[k] for k in figure.keys)) in held))
+        )
+
+    def kept(rows: list[dict]) -> list[dict]:
+        lost = {id(run.row) for run in lost_runs(rows, figure.keys)}
+        return [r for r in rows if id(r) not in lost]
+
+    with_lost, without = found(grid, fresh), found(kept(grid), kept(fresh))
+    return [
+        f"{figure_name}: {a.text} {a.verdict} -> {b.verdict} without the lost runs ({b.numbers})"
+        for a, b in zip(with_lost.claims, without.claims, strict=True)
+        if a.verdict != b.verdict
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("figures", nargs="+", help="figure names (directories under --runs)")
     parser.add_argument("--runs", type=Path, default=Path("docs/runs-full"), help="the reproduce --out directory")
-    parser.add_argument("--out", type=Path, required=True, help="JSONL file to write, one row per lost run")
+    parser.add_argument("--out", type=Path, help="JSONL file to write, one row per lost run")
+    parser.add_argument("--verdicts", action="store_true", help="print the verdicts that change without the lost runs")
     parser.add_argument("--window", type=int, default=1000, help="the last steps measured (default 1000)")
     args = parser.parse_args()
+    if args.verdicts:
+        for figure in args.figures:
+            print("\n".join(verdicts(args.runs, figure)) or f"{figure}: no verdict changes")
+        return
+    if args.out is None:
+        parser.error("--out FILE is needed to replay the lost runs (or --verdicts)")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with args.out.open("w") as out:
         for figure in args.figures:
