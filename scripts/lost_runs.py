@@ -4,9 +4,10 @@
 
 A lost run is a replica whose Xi is below 3/4 of the median of its point (`bob_sim.experiments.lost`). Each is
 run again from its sweep's manifest (same configuration, seed and replica key, so the same run), and measured:
-the longest stretch in which no target was covered (in windows of `run.window` steps), and over the last
-`--window` steps the share of buoys held in place (each buoy's positions spread less than 2 v_max), the
-target's heading and the spread of its path across its direction, and its least distance to any buoy.
+the longest stretch in which no target was covered (in windows of `run.window` steps), and over `--window`
+steps in the middle of that stretch the share of buoys held in place (each buoy's positions spread less than
+2 v_max), the target's heading and the spread of its path across its direction, and its least distance to
+any buoy.
 One row per lost run, with its seed, full configuration and the code version.
 
     .venv/bin/python scripts/lost_runs.py --runs docs/runs-full --verdicts k-sweep theta-xi
@@ -49,12 +50,17 @@ def longest_unseen(unseen: np.ndarray) -> tuple[int, int]:
 
 
 def replay(manifest: dict, row: dict, window: int) -> dict:
-    """Run one row's run again and measure how it was lost."""
+    """Run one row's run again to find its longest unseen stretch, then once more to the middle of that stretch,
+    and measure the buoys and the target over `window` steps there."""
     overrides = {**manifest["overrides"], **manifest["grid"][row["point"]]}
     scenario = load_scenario(manifest["scenario"], overrides)
-    sim = BatchSimulation(scenario, replicas=1, first_replica=row["replica"])
+    whole = BatchSimulation(scenario, replicas=1, first_replica=row["replica"])
     steps = scenario.run.steps
-    sim.advance(steps - window)
+    whole.advance(steps)
+    start, length = longest_unseen(whole.win_covered[0, : -(-steps // whole.window)] == 0)
+    start, length = start * whole.window, length * whole.window
+    sim = BatchSimulation(scenario, replicas=1, first_replica=row["replica"])
+    sim.advance(max(start + length // 2 - window // 2, 0))
     xs, ys, tx, ty, gap = [], [], [], [], math.inf
     for _ in range(window):
         sim.advance(1)
@@ -67,15 +73,15 @@ def replay(manifest: dict, row: dict, window: int) -> dict:
             gap = min(gap, float(np.hypot(a["x"] - t["x"][m], a["y"] - t["y"][m]).min()))
     xs, ys, tx, ty = map(np.array, (xs, ys, tx, ty))
     spread = np.maximum(xs.max(0) - xs.min(0), ys.max(0) - ys.min(0))
-    start, length = longest_unseen(sim.win_covered[0, : -(-steps // sim.window)] == 0)
-    heading = float(sim.targets[0]["heading"][0])
     across = min(float(np.ptp(tx[:, 0])), float(np.ptp(ty[:, 0])))  # a straight axis-aligned path: about 0
     return {
-        "xi": sim.xi_per_replica()[0],
-        "unseen_from_step": start * sim.window,
-        "unseen_steps": length * sim.window,
+        "xi": whole.xi_per_replica()[0],
+        "unseen_from_step": start,
+        "unseen_steps": length,
+        "measured_at_step": sim.t - window,
+        "seen_at_the_end": bool(whole.win_covered[0, -(-steps // whole.window) - 1]),
         "held_share": float((spread < 2 * sim.agent_vmax).mean()),
-        "target_heading": heading,
+        "target_heading": float(sim.targets[0]["heading"][0]),
         "target_path_spread_across": across,
         "least_distance": gap,
         "seed": scenario.run.seed,
@@ -115,7 +121,7 @@ def main() -> None:
     parser.add_argument("--runs", type=Path, default=Path("docs/runs-full"), help="the reproduce --out directory")
     parser.add_argument("--out", type=Path, help="JSONL file to write, one row per lost run")
     parser.add_argument("--verdicts", action="store_true", help="print the verdicts that change without the lost runs")
-    parser.add_argument("--window", type=int, default=1000, help="the last steps measured (default 1000)")
+    parser.add_argument("--window", type=int, default=1000, help="the steps measured mid-stretch (default 1000)")
     args = parser.parse_args()
     if args.verdicts:
         for figure in args.figures:
@@ -143,7 +149,7 @@ def main() -> None:
                     out.flush()
                     print(f"{figure} {record['point']} replica {row['replica']}: Xi {record['xi']:.3f} "
                           f"(median {lost.median:.3f}), unseen {record['unseen_steps']:,} steps "
-                          f"from {record['unseen_from_step']:,}, "
+                          f"from {record['unseen_from_step']:,} (seen at the end: {record['seen_at_the_end']}), "
                           f"held {record['held_share']:.2f}, heading {record['target_heading']:.4f}, "
                           f"path spread across {record['target_path_spread_across']:.2g}, "
                           f"least distance {record['least_distance']:.2f}")  # fmt: skip
