@@ -25,5 +25,5 @@ def test_at_the_random_encounter_floor_no_run_is_lost() -> None:
 def test_the_report_names_each_lost_run_or_says_none() -> None:
     rows = [row(13, r, 0.52) for r in range(3)] + [row(13, 3, 0.171)]
     text = lost_text(theta_xi.FIGURE, lost_runs(rows, list(theta_xi.FIGURE.keys)), len(rows))
-    assert text.endswith(": 1 of 4: count=1, k=13 replica 3 (Xi 0.171, median 0.520).")
+    assert text.endswith(": 1 of 4: targets.count=1, fleet.k=13 replica 3 (Xi 0.171, median 0.520).")
     assert lost_text(theta_xi.FIGURE, [], 4).endswith(": none of 4.")

@@ -147,7 +147,7 @@ def lost_text(figure: Figure, lost: Sequence[LostRun], runs: int) -> str:
         f"see [LOST-RUNS.md](LOST-RUNS.md)): {len(lost) or 'none'} of {runs:,}"
     )
     named = [
-        ", ".join(f"{key.split('.')[-1]}={run.row[key]}" for key in figure.keys)
+        ", ".join(f"{key}={run.row[key]}" for key in figure.keys)
         + f" replica {run.row['replica']} (Xi {run.row['xi']:.3f}, median {run.median:.3f})"
         for run in lost
     ]
