@@ -107,7 +107,14 @@ def verdicts(runs: Path, figure_name: str) -> list[str]:
         lost = {id(run.row) for run in lost_runs(rows, figure.keys)}
         return [r for r in rows if id(r) not in lost]
 
-    with_lost, without = found(grid, fresh), found(kept(grid), kept(fresh))
+    with_lost = found(grid, fresh)
+    try:
+        without = found(kept(grid), kept(fresh))
+    except (ValueError, KeyError) as error:  # an optimum moved to a cell with no fresh replicas to value it on
+        return [
+            f"{figure_name}: cannot be judged without the lost runs: an optimum moves to a cell with no fresh "
+            f"replicas ({error})"
+        ]
     return [
         f"{figure_name}: {a.text} {a.verdict} -> {b.verdict} without the lost runs ({b.numbers})"
         for a, b in zip(with_lost.claims, without.claims, strict=True)
