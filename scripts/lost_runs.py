@@ -98,10 +98,7 @@ def verdicts(runs: Path, figure_name: str) -> list[str]:
 
     def found(grid_rows: list[dict], fresh_rows: list[dict]):
         choice = figure.table(grid_rows)
-        held = set(figure.held_out(choice))
-        return figure.check(
-            Data(choice, figure.table(r for r in fresh_rows if figure.point(*(r[k] for k in figure.keys)) in held))
-        )
+        return figure.check(Data(choice, figure.table(figure.at(fresh_rows, figure.held_out(choice)))))
 
     def kept(rows: list[dict]) -> list[dict]:
         lost = {id(run.row) for run in lost_runs(rows, figure.keys)}

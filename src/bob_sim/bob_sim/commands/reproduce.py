@@ -159,7 +159,7 @@ def reproduce(
     fresh_rows = (
         sweep(f"{figure.name} fresh", fresh_grid, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []
     )
-    fresh_rows = [r for r in fresh_rows if figure.point(*(r[k] for k in figure.keys)) in held_out]
+    fresh_rows = figure.at(fresh_rows, held_out)
     wall = earlier.get("wall_s", 0.0) + (time.perf_counter() - started if ran else 0.0)  # re-analysis is free
     loads = earlier.get("loads", []) + ([load, os.getloadavg()[0]] if ran else [])
     record.write_text(json.dumps({"wall_s": wall, "loads": loads}) + "\n")

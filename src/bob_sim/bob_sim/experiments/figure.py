@@ -105,6 +105,11 @@ class Figure(Generic[P, F]):
             cells[point] = Cell(xi, theta, len(members))
         return cells
 
+    def at(self, rows: Iterable[Mapping], points: Iterable[P]) -> list[Mapping]:
+        """The rows of the given points (the fresh rows of the held-out cells, say)."""
+        wanted = set(points)
+        return [row for row in rows if self.point(*(row[k] for k in self.keys)) in wanted]
+
     def runs(self, quick: bool) -> tuple[int, int]:
         """(grid runs, fresh runs) of a mode, counting one held-out cell per selection (none coinciding)."""
         settings = self.settings(quick)

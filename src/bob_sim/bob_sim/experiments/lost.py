@@ -1,9 +1,10 @@
 """Lost runs: replicas far below the other replicas of their point.
 
-A run of the evasive model can fall into an absorbing state: every buoy has lost the target, the swarm has
+A run of the evasive model can lose its target for a long stretch: every buoy has lost it, the swarm has
 frozen into its static lattice, and the target runs a straight line through a gap of it, so nothing sees it
-again (docs/LOST-RUNS.md). Such a run's Xi is a fraction of its point's: the fraction of the run before it
-was lost. The report names these runs, because one of them moves a mean of 10 replicas by several hundredths.
+until the line drifts into a buoy's reach, or for the rest of the run (docs/LOST-RUNS.md). Such a run's Xi
+is its point's times the share of the run it was not lost. The report names these runs, because one of them
+moves a mean of 10 replicas by several hundredths.
 Nothing here runs a simulation or touches a file.
 """
 
