@@ -30,13 +30,14 @@ from bob_sim.scenario import load_scenario
 from bob_sim.version import code_version
 
 
-def rows_of(directory: Path) -> list[tuple[dict, dict]]:
-    """(row, manifest) of every run of one sweep directory (a figure's grid or its fresh cells)."""
-    manifest_path, rows_path = directory / "sweep.json", directory / "results.jsonl"
+def sweep_of(directory: Path) -> tuple[list[dict], dict]:
+    """The rows and the manifest of one sweep directory (a figure's grid or its fresh cells); no rows if it
+    holds none."""
+    rows_path = directory / "results.jsonl"
     if not rows_path.exists():
-        return []
-    manifest = json.loads(manifest_path.read_text())
-    return [(json.loads(line), manifest) for line in rows_path.read_text().splitlines() if line.strip()]
+        return [], {}
+    rows = [json.loads(line) for line in rows_path.read_text().splitlines() if line.strip()]
+    return rows, json.loads((directory / "sweep.json").read_text())
 
 
 def longest_unseen(unseen: np.ndarray) -> tuple[int, int]:
@@ -94,7 +95,7 @@ def replay(manifest: dict, row: dict, window: int) -> dict:
 def verdicts(runs: Path, figure_name: str) -> list[str]:
     """The claims of one figure whose verdict changes when its lost runs are left out."""
     figure = select(figure_name)[0]
-    grid, fresh = ([r for r, _ in rows_of(runs / figure_name / part)] for part in ("", "fresh"))
+    grid, fresh = (sweep_of(runs / figure_name / part)[0] for part in ("", "fresh"))
 
     def found(grid_rows: list[dict], fresh_rows: list[dict]):
         choice = figure.table(grid_rows)
@@ -137,12 +138,11 @@ def main() -> None:
     with args.out.open("w") as out:
         for figure in args.figures:
             for part in ("", "fresh"):
-                pairs = rows_of(args.runs / figure / part)
-                if not pairs:
+                rows, manifest = sweep_of(args.runs / figure / part)
+                if not rows:
                     continue
-                manifest = pairs[0][1]
                 keys = list(manifest["grid"][0])
-                for lost in lost_runs([r for r, _ in pairs], keys):
+                for lost in lost_runs(rows, keys):
                     row = lost.row
                     record = {"figure": figure, "part": part or "grid", "point": {k: row[k] for k in keys},
                               "median_xi": lost.median, **replay(manifest, row, args.window)}  # fmt: skip
