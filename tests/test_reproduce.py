@@ -73,6 +73,8 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
     assert text.index("## memory:") < text.index("## density:") < text.index("## split-k:") < text.index("## Full-")
     verdicts = re.findall(r"\| \*\*(.*?)\*\* \|", text.split("## Full-fidelity cost")[0])
     assert verdicts and set(verdicts) <= {"supported", "not supported", "undecided"}
+    undecided = [line for line in text.splitlines() if "| **undecided** |" in line]
+    assert undecided and all(re.search(r"; same means and spread: .* at \d+x the replicas \|$", x) for x in undecided)
     assert "![split-k](figures-quick/split-k.png)" in text and "| **all** |" in text
     assert "µs per step, CPU time of the runs)" in text  # load-independent costs
     assert "Load average on the machine at the start and end of the invocations that ran it: " in text

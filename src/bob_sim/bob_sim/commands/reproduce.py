@@ -16,6 +16,7 @@ from bob_interfaces.validation import check_int
 from bob_sim.experiments import figures as registry
 from bob_sim.experiments.figure import FRESH_FIRST, REPLICAS, Cell, Data, Figure
 from bob_sim.experiments.lost import lost_runs
+from bob_sim.experiments.projection import with_projections
 from bob_sim.experiments.report import RunInfo, Timing, figures_name, section, write_report
 from bob_sim.experiments.statistics import LEVEL
 from bob_sim.experiments.sweep import MANIFEST, run_sweep
@@ -164,7 +165,7 @@ def reproduce(
     loads = earlier.get("loads", []) + ([load, os.getloadavg()[0]] if ran else [])
     record.write_text(json.dumps({"wall_s": wall, "loads": loads}) + "\n")
     data = Data(choice, figure.table(fresh_rows))
-    found = figure.check(data)
+    found = with_projections(figure.check(data), data, figure.check)
     pictures = report_dir / figures_name(mode)
     write_points(pictures / f"{figure.name}.csv", figure, data, settings.steps, seed)
     fresh = f", {settings.fresh} fresh at held-out cells" if held_out else ""

@@ -6,7 +6,7 @@ minus a level, the distance of a boundary from the paper's value...). The rules,
   of its tests errs at most 5% of the time without any correction.)
 - not supported: some test's interval at the family level 1 - 0.05/m (Bonferroni over the claim's m tests)
   lies below 0, or lies inside the test's band of negligible values (-margin, +margin): "no difference".
-- undecided: neither. More replicas or longer runs would decide it.
+- undecided: neither. More replicas or longer runs may decide it (`projection` tells how many).
 "Equal within a margin" is two such tests (margin - d > 0 and d + margin > 0, the two one-sided tests).
 """
 
@@ -73,8 +73,9 @@ def tally(tests: Sequence[Comparison]) -> str:
 
 
 def within(difference: Estimate | Draws, margin: float, label: str = "") -> list[Comparison]:
-    """The claim |difference| <= margin, as its two one-sided tests."""
-    return [Comparison(margin - difference, label=label), Comparison(difference + margin, label=label)]
+    """The claim |difference| <= margin, as its two one-sided tests (labelled with the side each bounds)."""
+    below, above = (f"{label} ({side}{margin:g})".strip() for side in ("<= +", ">= -"))
+    return [Comparison(margin - difference, label=below), Comparison(difference + margin, label=above)]
 
 
 def alike(values: Mapping[str, Estimate] | Mapping[str, Draws], margin: float) -> list[Comparison]:

@@ -17,6 +17,7 @@ from pathlib import Path
 from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings
 from bob_sim.experiments.figure import FRESH_FIRST, Figure
 from bob_sim.experiments.lost import FLOOR, LOST_SHARE, LostRun
+from bob_sim.experiments.projection import FACTORS
 from bob_sim.experiments.statistics import DRAWS, LEVEL
 
 BENCH = "full-cost.json"  # written by scripts/bench_reproduce.py into the report directory
@@ -183,6 +184,8 @@ def header(info: RunInfo) -> str:
     )
 
 
+_MULTIPLES = ", ".join(f"{f}x" for f in FACTORS[:-1]) + f" or {FACTORS[-1]}x"
+
 METHODS = f"""### How the verdicts are reached
 
 - **Intervals.** Each replica's Xi or Theta is the time average of one independent run. A point's mean has a
@@ -199,8 +202,13 @@ METHODS = f"""### How the verdicts are reached
   above 0 (an intersection-union test: the claim errs at most {1 - LEVEL:.0%} of the time). **Not supported**:
   some test's interval at the family level 1 - {1 - LEVEL:.2f}/m (Bonferroni over the claim's m tests) lies
   below 0, or inside the band of negligible differences (±{NEGLIGIBLE:g} in Xi or Theta). **Undecided**:
-  neither; more replicas or longer runs would decide. A claim that two values are the same, or that one
-  matches another, states its tolerance (±{SAME:g} for Xi or Theta) and is tested by two one-sided tests."""
+  neither; more replicas or longer runs may decide. A claim that two values are the same, or that one
+  matches another, states its tolerance (±{SAME:g} for Xi or Theta) and is tested by two one-sided tests.
+- **What more replicas would decide.** An undecided claim's numbers end with its check run again as if every
+  point had {_MULTIPLES} its replicas, each mean and replica spread kept as measured: the first multiple that
+  decides it and how, or "still undecided at {FACTORS[-1]}x" where the measured difference sits at the tolerance
+  and no affordable sweep decides it. A planning figure, not a verdict: new replicas move the means, most where
+  a lost run sits."""
 
 
 def cost_section(costs: dict[str, dict], bench: dict | None) -> str:
