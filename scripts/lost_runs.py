@@ -95,7 +95,8 @@ def replay(manifest: dict, row: dict, window: int) -> dict:
 def verdicts(runs: Path, figure_name: str) -> list[str]:
     """The claims of one figure whose verdict changes when its lost runs are left out."""
     figure = select(figure_name)[0]
-    grid, fresh = (sweep_of(runs / figure_name / part)[0] for part in ("", "fresh"))
+    grid, more, fresh = (sweep_of(runs / figure_name / part)[0] for part in ("", "more", "fresh"))
+    grid += more  # the extra replicas of points chosen by --at belong to their grid cells
 
     def found(grid_rows: list[dict], fresh_rows: list[dict]):
         choice = figure.table(grid_rows)
@@ -137,7 +138,7 @@ def main() -> None:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with args.out.open("w") as out:
         for figure in args.figures:
-            for part in ("", "fresh"):
+            for part in ("", "more", "fresh"):
                 rows, manifest = sweep_of(args.runs / figure / part)
                 if not rows:
                     continue

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from bob_sim.cli import main
-from bob_sim.commands.reproduce import fresh_cells
+from bob_sim.commands.reproduce import grown
 from bob_sim.experiments import figures as registry
 from bob_sim.experiments.figure import FRESH_FIRST, Settings, grid
 from bob_sim.experiments.figures import density, memory, split_k
@@ -125,11 +125,54 @@ def test_more_replicas_on_resume_add_runs_and_keep_the_rows_already_made(tmp_pat
     assert len(rows(out / "split-k" / "results.jsonl")) == 16
 
 
+def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path, tiny_figures, capsys) -> None:
+    out, docs = tmp_path / "runs", tmp_path / "docs"
+    args = ["reproduce", "--figure", "split-k", "--quick", "--workers", "1", "--out", str(out), "--report", str(docs)]
+    assert main(args) == 0
+    grid_rows = rows(out / "split-k" / "results.jsonl")
+    assert main([*args, "--resume", "--at", "k=6", "--at", "k_fast=2,6", "--at-replicas", "4"]) == 0
+    extra = rows(out / "split-k" / "more" / "results.jsonl")
+    assert sorted((r["fleet.k"], r["fleet.k_fast"], r["replica"]) for r in extra) == [
+        (6, kf, replica) for kf in (2, 6) for replica in (2, 3)
+    ]
+    assert rows(out / "split-k" / "results.jsonl") == grid_rows  # the grid is left as it was
+
+    def replicas() -> dict[tuple[str, str], str]:
+        with (docs / "figures-quick" / "split-k.csv").open() as handle:
+            found = csv.DictReader(handle)
+            return {(r["fleet.k"], r["fleet.k_fast"]): r["replicas"] for r in found if r["replicas_of"] == "grid"}
+
+    assert replicas() == {("2", "2"): "2", ("2", "6"): "2", ("6", "2"): "4", ("6", "6"): "4"}
+    text = (docs / "REPORT-quick.md").read_text()
+    assert "2 grid points have more replicas" in text and "fleet.k=6, fleet.k_fast=2 (4)" in text
+    assert main([*args, "--resume"]) == 0  # re-analysis without --at keeps the extra replicas
+    assert replicas()[("6", "6")] == "4" and len(rows(out / "split-k" / "more" / "results.jsonl")) == 4
+    assert main([*args, "--resume", "--replicas", "3"]) == 0  # the grid grows into the extra replicas: counted once
+    assert replicas() == {("2", "2"): "3", ("2", "6"): "3", ("6", "2"): "4", ("6", "6"): "4"}
+    capsys.readouterr()
+
+
+def test_bad_at_arguments_exit_2_naming_the_allowed_values(tmp_path: Path, tiny_figures, capsys) -> None:
+    base = ["reproduce", "--quick", "--workers", "1", "--out", str(tmp_path)]
+    for extra, named in (
+        (["--figure", "split-k", "--at", "k=6"], "together with --at-replicas"),
+        (["--figure", "split-k", "--at-replicas", "4"], "together with --at-replicas"),
+        (["--figure", "all", "--at", "k=6", "--at-replicas", "4"], "one figure with --at"),
+        (["--figure", "split-k", "--at", "t_mem=6", "--at-replicas", "4"], "an axis of split-k: fleet.k, fleet.k_fast"),
+        (["--figure", "split-k", "--at", "k=5", "--at-replicas", "4"], "at least one point of split-k"),
+        (["--figure", "split-k", "--at", "k=6", "--at-replicas", "2"], "--at-replicas=2"),
+        (["--figure", "split-k", "--at", "k", "--at-replicas", "4"], "KEY=VALUES"),
+    ):
+        assert main([*base, *extra]) == 2
+        assert named in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())  # nothing ran
+
+
 def test_the_fresh_cells_of_an_earlier_invocation_come_first(tmp_path: Path) -> None:
     (tmp_path / "sweep.json").write_text(json.dumps({"grid": [{"fleet.k": 4}, {"fleet.k": 6}]}))
     held_out = [{"fleet.k": 6}, {"fleet.k": 8}]  # more replicas moved an optimum from 4 to 8
-    assert fresh_cells(tmp_path, held_out, resume=True) == [{"fleet.k": 4}, {"fleet.k": 6}, {"fleet.k": 8}]
-    assert fresh_cells(tmp_path, held_out, resume=False) == held_out
+    assert grown(tmp_path, held_out, resume=True)[0] == [{"fleet.k": 4}, {"fleet.k": 6}, {"fleet.k": 8}]
+    assert grown(tmp_path, held_out, resume=False) == (held_out, {})
 
 
 def test_the_plan_counts_runs_without_running(capsys) -> None:

@@ -9,12 +9,14 @@ import shlex
 import sys
 import time
 from collections.abc import Iterator
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
-from bob_interfaces.validation import check_int
+from bob_interfaces.validation import ParameterError, check_int
 from bob_sim.experiments import figures as registry
 from bob_sim.experiments.figure import FRESH_FIRST, REPLICAS, Cell, Data, Figure
+from bob_sim.experiments.grid import parse_axis
 from bob_sim.experiments.lost import lost_runs
 from bob_sim.experiments.projection import with_projections
 from bob_sim.experiments.report import RunInfo, Timing, figures_name, section, write_report
@@ -25,6 +27,7 @@ from bob_sim.version import code_version
 
 WALL = "wall.json"  # a figure's wall seconds so far, and the machine's load while it ran, over resumed invocations
 FRESH = "fresh"  # the sub-directory of a figure's rows holding its held-out cells' fresh replicas
+MORE = "more"  # the sub-directory holding the extra replicas of grid points chosen by --at
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -47,6 +50,14 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--replicas", type=int, metavar="R",
         help=f"replicas of every grid point (default {REPLICAS}); with --resume, more than before adds replicas",
     )  # fmt: skip
+    parser.add_argument(
+        "--at", action="append", default=[], metavar="KEY=VALUES",
+        help="with --at-replicas, for one figure: the grid points whose KEY is among VALUES (repeatable, all must "
+        "match), e.g. --at fast=8,10 --at k=12",
+    )  # fmt: skip
+    parser.add_argument(
+        "--at-replicas", type=int, metavar="R", help="replicas in all of the points --at chooses (more than the grid's)"
+    )
     parser.add_argument("--resume", action="store_true", help="complete the sweeps already in --out")
     parser.add_argument("--plan", action="store_true", help="print the runs each figure needs, and run nothing")
     parser.set_defaults(handler=handle)
@@ -61,6 +72,7 @@ def handle(args: argparse.Namespace) -> int:
         check_int("--replicas", args.replicas, 2)
         chosen = [figure.with_replicas(args.replicas) for figure in chosen]
     mode = "quick" if args.quick else "full"
+    more = chosen_points(args, chosen)
     if args.plan:
         print(plan(chosen, args.quick))
         return 0
@@ -72,10 +84,38 @@ def handle(args: argparse.Namespace) -> int:
         info = RunInfo(mode, args.seed, code_version(), command(args, out, report_dir), started,
                        f"{workers} Dask workers", load, cores)  # fmt: skip
         for figure in chosen:
-            text = reproduce(figure, mode, args.seed, out, report_dir, address, workers, args.resume)
+            text = reproduce(figure, mode, args.seed, out, report_dir, address, workers, args.resume, more)
             path = write_report(report_dir, info, registry.names(), {figure.name: text})
             print(f"{figure.name}: {report_dir / figures_name(mode) / figure.name}.png, section in {path}", flush=True)
     return 0
+
+
+@dataclass(frozen=True)
+class More:
+    """Grid points to be given `replicas` replicas in all (--at, --at-replicas)."""
+
+    points: list[tuple]
+    replicas: int
+
+
+def chosen_points(args: argparse.Namespace, chosen: list[Figure]) -> More | None:
+    """The points --at chooses and the replicas --at-replicas gives them, checked against the figure's grid."""
+    if not args.at and args.at_replicas is None:
+        return None
+    if not args.at or args.at_replicas is None:
+        raise ParameterError("--at", " ".join(args.at) or "none", "--at KEY=VALUES together with --at-replicas R")
+    if len(chosen) != 1:
+        raise ParameterError("--figure", args.figure, f"one figure with --at: {', '.join(registry.names())}")
+    figure = chosen[0]
+    axes = [parse_axis(spec, "--at") for spec in args.at]
+    for key, _ in axes:
+        if key not in figure.keys:
+            raise ParameterError("--at", key, f"an axis of {figure.name}: {', '.join(figure.keys)}")
+    points = figure.where(axes, args.quick)
+    if not points:
+        raise ParameterError("--at", " ".join(args.at), f"values that choose at least one point of {figure.name}")
+    grid_replicas = figure.settings(args.quick).replicas
+    return More(points, check_int("--at-replicas", args.at_replicas, grid_replicas + 1))
 
 
 def plan(chosen: list[Figure], quick: bool) -> str:
@@ -125,9 +165,18 @@ def cluster(scheduler: str | None, workers: int | None) -> Iterator[tuple[str, i
 
 
 def reproduce(
-    figure: Figure, mode: str, seed: int, out: Path, report_dir: Path, address: str, workers: int, resume: bool
+    figure: Figure,
+    mode: str,
+    seed: int,
+    out: Path,
+    report_dir: Path,
+    address: str,
+    workers: int,
+    resume: bool,
+    more: More | None = None,
 ) -> str:
-    """Run one figure's grid, then its held-out cells on fresh replicas; write its CSV and PNG; its report section."""
+    """Run one figure's grid, the extra replicas of the points chosen by --at (and by earlier invocations), then its
+    held-out cells on fresh replicas; write its CSV and PNG; return its report section."""
     settings = figure.settings(mode == "quick")
     overrides = {**figure.fixed, "run.steps": settings.steps, "run.seed": seed}
     directory = out / figure.name
@@ -154,9 +203,14 @@ def reproduce(
         return rows
 
     rows = sweep(figure.name, [figure.overrides(p) for p in settings.grid], settings.replicas, directory)
+    chosen = [figure.overrides(p) for p in more.points] if more else []
+    more_grid, more_before = grown(directory / MORE, chosen, resume)
+    first = more_before.get("first_replica", settings.replicas)
+    count = max(more_before.get("replicas", 0), (more.replicas if more else 0) - first)
+    rows += sweep(f"{figure.name} more", more_grid, count, directory / MORE, first) if more_grid and count else []
     choice = figure.table(rows)
     held_out = list(figure.held_out(choice))
-    fresh_grid = fresh_cells(directory / FRESH, [figure.overrides(p) for p in held_out], resume)
+    fresh_grid, _ = grown(directory / FRESH, [figure.overrides(p) for p in held_out], resume)
     fresh_rows = (
         sweep(f"{figure.name} fresh", fresh_grid, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []
     )
@@ -179,15 +233,17 @@ def reproduce(
     versions = tuple(sorted({r["version"] for r in every}))
     timing = Timing(wall, core_s, len(every), settings.steps, workers, "CPU" if cpu else "wall", tuple(loads), versions)
     lost = lost_runs(rows, figure.keys) + lost_runs(fresh_rows, figure.keys)
-    return section(figure, mode, found, timing, seed, len(held_out), lost)
+    extra = {p: c.replicas for p, c in choice.items() if c.replicas > settings.replicas}
+    return section(figure, mode, found, timing, seed, len(held_out), lost, extra)
 
 
-def fresh_cells(where: Path, held_out: list[dict], resume: bool) -> list[dict]:
-    """The fresh sweep's grid: the cells an earlier invocation ran there first (more replicas of the grid can
-    move an optimum), then the held-out cells not among them."""
-    manifest = where / MANIFEST
-    earlier = json.loads(manifest.read_text())["grid"] if resume and manifest.exists() else []
-    return earlier + [cell for cell in held_out if json.loads(json.dumps(cell)) not in earlier]
+def grown(where: Path, cells: list[dict], resume: bool) -> tuple[list[dict], dict]:
+    """A sub-sweep's grid (fresh replicas, or extra ones): the cells an earlier invocation ran there first (more
+    replicas of the grid can move an optimum), then the new cells not among them; and that earlier manifest."""
+    path = where / MANIFEST
+    earlier = json.loads(path.read_text()) if resume and path.exists() else {}
+    grid = earlier.get("grid", [])
+    return grid + [cell for cell in cells if json.loads(json.dumps(cell)) not in grid], earlier
 
 
 def write_points(path: Path, figure: Figure, data: Data, steps: int, seed: int) -> None:

@@ -94,16 +94,21 @@ class Figure(Generic[P, F]):
         return dict(zip(self.keys, point, strict=True))
 
     def table(self, rows: Iterable[Mapping]) -> dict[P, Cell]:
-        """The sweep's rows grouped by point (replicas in replica order), in first-seen order."""
-        groups: dict[P, list[Mapping]] = {}
+        """The sweep's rows grouped by point (replicas in replica order), in first-seen order. A replica met twice
+        (the same run, in two sweeps of the figure) counts once."""
+        groups: dict[P, dict[int, Mapping]] = {}
         for row in rows:
-            groups.setdefault(self.point(*(row[k] for k in self.keys)), []).append(row)
+            groups.setdefault(self.point(*(row[k] for k in self.keys)), {})[row["replica"]] = row
         cells = {}
-        for point, members in groups.items():
-            members = sorted(members, key=lambda r: r["replica"])
+        for point, replicas in groups.items():
+            members = [replicas[r] for r in sorted(replicas)]
             xi, theta = estimate([r["xi"] for r in members]), estimate([r["theta"] for r in members])
             cells[point] = Cell(xi, theta, len(members))
         return cells
+
+    def where(self, axes: Sequence[tuple[str, Sequence[object]]], quick: bool) -> list[P]:
+        """The grid points of a mode whose value on each (configuration key, values) axis is among the values."""
+        return [p for p in self.settings(quick).grid if all(self.overrides(p)[k] in values for k, values in axes)]
 
     def at(self, rows: Iterable[Mapping], points: Iterable[P]) -> list[Mapping]:
         """The rows of the given points (the fresh rows of the held-out cells, say)."""

@@ -10,27 +10,27 @@ from bob_sim.scenario.loading import parse_value, resolve_key
 MAX_POINTS = 100_000  # a grid larger than this is a typo (k=1:10000000), not a sweep this machine can run
 
 
-def parse_axis(spec: str) -> tuple[str, list[object]]:
-    """'k=1:49' (inclusive range, optional :step), 'fast=0,15,30' or 'speed_rule=cap,normalise'."""
+def parse_axis(spec: str, option: str = "--grid") -> tuple[str, list[object]]:
+    """'k=1:49' (inclusive range, optional :step), 'fast=0,15,30' or 'speed_rule=cap,normalise' (given as `option`)."""
     key, sep, values = spec.partition("=")
     if not sep or not key.strip() or not values.strip():
-        raise ParameterError("--grid", spec, "KEY=VALUES, e.g. k=1:49, fast=0,15,30 or t_mem=0:50:5")
+        raise ParameterError(option, spec, "KEY=VALUES, e.g. k=1:49, fast=0,15,30 or t_mem=0:50:5")
     key = canonical_key(key.strip(), values)
     if ":" in values and "," not in values:
         parts = values.split(":")
         try:
             numbers = [int(p) for p in parts]
         except ValueError:
-            raise ParameterError("--grid", spec, "an integer range START:STOP[:STEP]") from None
+            raise ParameterError(option, spec, "an integer range START:STOP[:STEP]") from None
         start, stop, step = [*numbers, 1][:3]
         if len(parts) > 3 or step < 1 or stop < start:
-            raise ParameterError("--grid", spec, "a range START:STOP[:STEP] with START <= STOP and STEP >= 1")
+            raise ParameterError(option, spec, "a range START:STOP[:STEP] with START <= STOP and STEP >= 1")
         if (stop - start) // step >= MAX_POINTS:
-            raise ParameterError("--grid", spec, f"a range of at most {MAX_POINTS} values")
+            raise ParameterError(option, spec, f"a range of at most {MAX_POINTS} values")
         return key, list(range(start, stop + 1, step))
     listed = [parse_value(v.strip()) for v in values.split(",") if v.strip()]
     if not listed:
-        raise ParameterError("--grid", spec, "at least one value, e.g. fast=0,15,30")
+        raise ParameterError(option, spec, "at least one value, e.g. fast=0,15,30")
     return key, listed
 
 

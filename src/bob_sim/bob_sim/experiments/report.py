@@ -10,7 +10,7 @@ replicas, and a machine-readable cost line.
 import json
 import os
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -82,9 +82,16 @@ def _list(values: list) -> str:
 
 
 def section(
-    figure: Figure, mode: str, found: Findings, timing: Timing, seed: int, held_out: int, lost: Sequence[LostRun]
+    figure: Figure,
+    mode: str,
+    found: Findings,
+    timing: Timing,
+    seed: int,
+    held_out: int,
+    lost: Sequence[LostRun],
+    extra: Mapping[tuple, int] | None = None,
 ) -> str:
-    """The figure's section of the report."""
+    """The figure's section of the report; `extra` maps the grid points given more replicas (--at) to their count."""
     settings = figure.settings(mode == "quick")
     pictures = figures_name(mode)
     fixed = ", ".join(f"{k} = {v}" for k, v in figure.fixed.items())
@@ -100,7 +107,7 @@ def section(
         "valued."
         if held_out
         else ""
-    )
+    ) + _extra_text(figure, extra or {})
     lines = [
         f"## {figure.name}: {figure.title}",
         "",
@@ -139,6 +146,20 @@ def section(
         "",
     ]
     return "\n".join(lines)
+
+
+def _extra_text(figure: Figure, extra: Mapping[tuple, int]) -> str:
+    if not extra:
+        return ""
+    named = "; ".join(
+        ", ".join(f"{key}={value}" for key, value in figure.overrides(point).items()) + f" ({count})"
+        for point, count in extra.items()
+    )
+    return (
+        f" {len(extra)} grid points have more replicas (their count in brackets; `--at`), chosen because tests on "
+        f"them were undecided: {named}. A second look at chosen points, which the {LEVEL:.0%} rule does not "
+        "correct for."
+    )
 
 
 def lost_text(figure: Figure, lost: Sequence[LostRun], runs: int) -> str:
