@@ -40,6 +40,11 @@ def sweep_of(directory: Path) -> tuple[list[dict], dict]:
     return rows, json.loads((directory / "sweep.json").read_text())
 
 
+def extra_parts(figure_runs: Path) -> list[str]:
+    """The sub-directories of a figure's rows holding extra replicas of chosen grid points (`--at`): more/R."""
+    return sorted(str(path.relative_to(figure_runs)) for path in figure_runs.glob("more/*") if path.is_dir())
+
+
 def longest_unseen(unseen: np.ndarray) -> tuple[int, int]:
     """(first window, length) of the longest stretch of windows in which no target was covered."""
     best, run = (0, 0), 0
@@ -95,8 +100,9 @@ def replay(manifest: dict, row: dict, window: int) -> dict:
 def verdicts(runs: Path, figure_name: str) -> list[str]:
     """The claims of one figure whose verdict changes when its lost runs are left out."""
     figure = select(figure_name)[0]
-    grid, more, fresh = (sweep_of(runs / figure_name / part)[0] for part in ("", "more", "fresh"))
-    grid += more  # the extra replicas of points chosen by --at belong to their grid cells
+    grid, fresh = (sweep_of(runs / figure_name / part)[0] for part in ("", "fresh"))
+    for part in extra_parts(runs / figure_name):  # the extra replicas of points chosen by --at join their cells
+        grid += sweep_of(runs / figure_name / part)[0]
 
     def found(grid_rows: list[dict], fresh_rows: list[dict]):
         choice = figure.table(grid_rows)
@@ -138,7 +144,7 @@ def main() -> None:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with args.out.open("w") as out:
         for figure in args.figures:
-            for part in ("", "more", "fresh"):
+            for part in ("", *extra_parts(args.runs / figure), "fresh"):
                 rows, manifest = sweep_of(args.runs / figure / part)
                 if not rows:
                     continue

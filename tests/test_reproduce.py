@@ -131,7 +131,7 @@ def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path
     assert main(args) == 0
     grid_rows = rows(out / "split-k" / "results.jsonl")
     assert main([*args, "--resume", "--at", "k=6", "--at", "k_fast=2,6", "--at-replicas", "4"]) == 0
-    extra = rows(out / "split-k" / "more" / "results.jsonl")
+    extra = rows(out / "split-k" / "more" / "4" / "results.jsonl")
     assert sorted((r["fleet.k"], r["fleet.k_fast"], r["replica"]) for r in extra) == [
         (6, kf, replica) for kf in (2, 6) for replica in (2, 3)
     ]
@@ -145,8 +145,11 @@ def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path
     assert replicas() == {("2", "2"): "2", ("2", "6"): "2", ("6", "2"): "4", ("6", "6"): "4"}
     text = (docs / "REPORT-quick.md").read_text()
     assert "2 grid points have more replicas" in text and "fleet.k=6, fleet.k_fast=2 (4)" in text
+    assert main([*args, "--resume", "--at", "k=2,6", "--at", "k_fast=2", "--at-replicas", "3"]) == 0  # a second count
+    assert replicas() == {("2", "2"): "3", ("2", "6"): "2", ("6", "2"): "4", ("6", "6"): "4"}
     assert main([*args, "--resume"]) == 0  # re-analysis without --at keeps the extra replicas
-    assert replicas()[("6", "6")] == "4" and len(rows(out / "split-k" / "more" / "results.jsonl")) == 4
+    assert replicas() == {("2", "2"): "3", ("2", "6"): "2", ("6", "2"): "4", ("6", "6"): "4"}
+    assert len(rows(out / "split-k" / "more" / "4" / "results.jsonl")) == 4
     assert main([*args, "--resume", "--replicas", "3"]) == 0  # the grid grows into the extra replicas: counted once
     assert replicas() == {("2", "2"): "3", ("2", "6"): "3", ("6", "2"): "4", ("6", "6"): "4"}
     capsys.readouterr()

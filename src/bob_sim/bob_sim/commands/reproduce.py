@@ -27,7 +27,7 @@ from bob_sim.version import code_version
 
 WALL = "wall.json"  # a figure's wall seconds so far, and the machine's load while it ran, over resumed invocations
 FRESH = "fresh"  # the sub-directory of a figure's rows holding its held-out cells' fresh replicas
-MORE = "more"  # the sub-directory holding the extra replicas of grid points chosen by --at
+MORE = "more"  # the sub-directory of the extra replicas of grid points chosen by --at: one sweep per count R
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -203,11 +203,8 @@ def reproduce(
         return rows
 
     rows = sweep(figure.name, [figure.overrides(p) for p in settings.grid], settings.replicas, directory)
-    chosen = [figure.overrides(p) for p in more.points] if more else []
-    more_grid, more_before = grown(directory / MORE, chosen, resume)
-    first = more_before.get("first_replica", settings.replicas)
-    count = max(more_before.get("replicas", 0), (more.replicas if more else 0) - first)
-    rows += sweep(f"{figure.name} more", more_grid, count, directory / MORE, first) if more_grid and count else []
+    for where, cells, replicas, first in more_sweeps(directory / MORE, figure, more, settings.replicas, resume):
+        rows += sweep(f"{figure.name} more", cells, replicas, where, first)
     choice = figure.table(rows)
     held_out = list(figure.held_out(choice))
     fresh_grid, _ = grown(directory / FRESH, [figure.overrides(p) for p in held_out], resume)
@@ -235,6 +232,22 @@ def reproduce(
     lost = lost_runs(rows, figure.keys) + lost_runs(fresh_rows, figure.keys)
     extra = {p: c.replicas for p, c in choice.items() if c.replicas > settings.replicas}
     return section(figure, mode, found, timing, seed, len(held_out), lost, extra)
+
+
+def more_sweeps(
+    root: Path, figure: Figure, more: More | None, grid_replicas: int, resume: bool
+) -> list[tuple[Path, list[dict], int, int]]:
+    """(directory, grid, replicas, first replica) of each sweep of extra replicas: one directory per count R under
+    `root`, whose points get replicas up to R - 1 (from the grid's count when it began); those of earlier invocations
+    (with --resume) and the one --at asks for, grown by its points."""
+    asked = {root / str(more.replicas): [figure.overrides(p) for p in more.points]} if more else {}
+    earlier = [path for path in root.glob("*") if (path / MANIFEST).exists()] if resume else []
+    sweeps = []
+    for where in sorted({*earlier, *asked}):
+        cells, before = grown(where, asked.get(where, []), resume)
+        first = before.get("first_replica", grid_replicas)
+        sweeps.append((where, cells, int(where.name) - first, first))
+    return sweeps
 
 
 def grown(where: Path, cells: list[dict], resume: bool) -> tuple[list[dict], dict]:
