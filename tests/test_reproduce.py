@@ -189,6 +189,8 @@ def test_the_plan_counts_runs_without_running(capsys) -> None:
     assert "density                 225                     0         225         25,000" in capsys.readouterr().out
     assert main(["reproduce", "--figure", "density", "--plan", "--replicas", "10"]) == 0
     assert "density                 750                     0         750        400,000" in capsys.readouterr().out
+    assert main(["reproduce", "--figure", "density", "--plan", "--at", "fast=10", "--at-replicas", "5"]) == 0
+    assert "more (--at)             100                               100  (50 points)" in capsys.readouterr().out
 
 
 def test_bad_arguments_exit_2_naming_the_allowed_values(capsys) -> None:

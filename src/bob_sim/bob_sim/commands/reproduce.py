@@ -74,7 +74,7 @@ def handle(args: argparse.Namespace) -> int:
     mode = "quick" if args.quick else "full"
     more = chosen_points(args, chosen)
     if args.plan:
-        print(plan(chosen, args.quick))
+        print(plan(chosen, args.quick, more))
         return 0
     out = args.out or Path("results") / f"reproduce-{mode}"
     report_dir = args.report or out
@@ -118,8 +118,9 @@ def chosen_points(args: argparse.Namespace, chosen: list[Figure]) -> More | None
     return More(points, check_int("--at-replicas", args.at_replicas, grid_replicas + 1))
 
 
-def plan(chosen: list[Figure], quick: bool) -> str:
-    """A table of the runs each figure needs in this mode (held-out cells counted as if none coincide)."""
+def plan(chosen: list[Figure], quick: bool, more: More | None = None) -> str:
+    """A table of the runs each figure needs in this mode (held-out cells counted as if none coincide), and the
+    extra runs of the points --at chooses (counted from the grid's replicas up)."""
     lines = ["figure            grid runs  fresh runs (at most)  total runs  steps per run"]
     total = 0
     for figure in chosen:
@@ -128,6 +129,10 @@ def plan(chosen: list[Figure], quick: bool) -> str:
         lines.append(
             f"{figure.name:<17} {grid:>9,}  {fresh:>20,}  {grid + fresh:>10,}  {figure.settings(quick).steps:>13,}"
         )
+    if more:
+        extra = len(more.points) * (more.replicas - chosen[0].settings(quick).replicas)
+        total += extra
+        lines.append(f"{'more (--at)':<17} {extra:>9,}  {'':>20}  {extra:>10,}  ({len(more.points)} points)")
     lines.append(f"{'all':<17} {'':>9}  {'':>20}  {total:>10,}")
     return "\n".join(lines)
 
