@@ -71,8 +71,15 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
     assert "Mode **quick**: 6 points x 2 replicas (0..1), 300 steps per run, seed 4" in text
     assert f"ran again on 3 fresh replicas ({FRESH_FIRST}..{FRESH_FIRST + 2})" in text
     assert text.index("## memory:") < text.index("## density:") < text.index("## split-k:") < text.index("## Full-")
-    verdicts = re.findall(r"\| \*\*(.*?)\*\* \|", text.split("## Full-fidelity cost")[0])
+    verdicts = re.findall(r"\| \*\*(.*?)\*\* \|", text.split("<!-- section:", 1)[1].split("## Full-fidelity cost")[0])
     assert verdicts and set(verdicts) <= {"supported", "not supported", "undecided"}
+    at_a_glance = text.split("### Verdicts at a glance")[1].split("<!-- section:")[0]
+    for name in ("memory", "density", "split-k"):
+        body = text.split(f"## {name}:")[1].split("<!-- section:")[0]
+        counts = [body.count(f"| **{v}** |") for v in ("supported", "not supported", "undecided")]
+        assert f"| {name} | {' | '.join(map(str, counts))} |" in at_a_glance
+    total = [verdicts.count(v) for v in ("supported", "not supported", "undecided")]
+    assert f"| **all** | {' | '.join(map(str, total))} |" in at_a_glance
     undecided = [line for line in text.splitlines() if "| **undecided** |" in line]
     assert undecided and all(re.search(r"; same means and spread: .* at \d+x the replicas \|$", x) for x in undecided)
     assert "![split-k](figures-quick/split-k.png)" in text and "| **all** |" in text

@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings
+from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings, Verdict
 from bob_sim.experiments.figure import FRESH_FIRST, Figure
 from bob_sim.experiments.lost import FLOOR, LOST_SHARE, LostRun
 from bob_sim.experiments.projection import FACTORS
@@ -23,6 +23,7 @@ from bob_sim.experiments.statistics import DRAWS, LEVEL
 BENCH = "full-cost.json"  # written by scripts/bench_reproduce.py into the report directory
 SECTION = re.compile(r"<!-- section: (?P<name>[\w-]+) -->\n(?P<body>.*?)(?=<!-- section: |<!-- end -->)", re.S)
 COST = re.compile(r"<!-- cost: (?P<json>\{.*?\}) -->")
+VERDICTS = re.compile(r"<!-- verdicts: (?P<json>\{.*?\}) -->")
 
 
 def report_name(mode: str) -> str:
@@ -143,6 +144,7 @@ def section(
         )
         + f" Rows from code version {', '.join(timing.versions)}.",
         f"<!-- cost: {json.dumps(cost)} -->",
+        f"<!-- verdicts: {json.dumps({v.value: sum(c.verdict is v for c in found.claims) for v in Verdict})} -->",
         "",
     ]
     return "\n".join(lines)
@@ -232,6 +234,16 @@ METHODS = f"""### How the verdicts are reached
   a lost run sits."""
 
 
+def glance(counts: dict[str, dict[str, int]]) -> str:
+    """A table of how many claims of each section got each verdict."""
+    kinds = [v.value for v in Verdict]
+    rows = [[name, *(c.get(k, 0) for k in kinds)] for name, c in counts.items()]
+    total = ["**all**", *(sum(c.get(k, 0) for c in counts.values()) for k in kinds)]
+    lines = ["| section | " + " | ".join(kinds) + " |", "|---" * (len(kinds) + 1) + "|"]
+    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in [*rows, total]]
+    return "\n".join(["### Verdicts at a glance", "", *lines, ""]) + "\n"
+
+
 def cost_section(costs: dict[str, dict], bench: dict | None) -> str:
     total = sum(c["full_core_s"] for c in costs.values())
     runs = sum(c["full_runs"] for c in costs.values())
@@ -279,9 +291,10 @@ def write_report(directory: Path, info: RunInfo, order: list[str], new_sections:
     sections.update(new_sections)
     ordered = {name: sections[name] for name in order if name in sections}
     costs = {n: json.loads(m["json"]) for n, body in ordered.items() if (m := COST.search(body))}
+    verdicts = {n: json.loads(m["json"]) for n, body in ordered.items() if (m := VERDICTS.search(body))}
     bench_path = directory / BENCH
     bench = json.loads(bench_path.read_text()) if bench_path.exists() else None
     body = "".join(f"<!-- section: {name} -->\n{text}" for name, text in ordered.items())
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(header(info) + body + "<!-- end -->\n\n" + cost_section(costs, bench))
+    path.write_text(header(info) + glance(verdicts) + body + "<!-- end -->\n\n" + cost_section(costs, bench))
     return path
