@@ -94,6 +94,9 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
     assert len(rows(out / "memory" / "results.jsonl")) == 12
     wall = json.loads((out / "memory" / "wall.json").read_text())
     assert len(wall["loads"]) == 2 and wall["wall_s"] == first_wall  # only invocations that ran count
+    assert main([*args, "--figure", "memory", "--resume", "--workers", "2"]) == 0  # re-analysed on 2 workers: ran on 1
+    assert json.loads((out / "memory" / "wall.json").read_text())["workers"] == 1
+    assert " on 1 worker, " in (docs / "REPORT-quick.md").read_text().split("## memory:")[1].split("## density:")[0]
     assert (docs / "REPORT-quick.md").read_text().split("## memory:")[1][:300] == text.split("## memory:")[1][:300]
 
     full = ["reproduce", "--workers", "1", "--out", str(tmp_path / "full"), "--report", str(docs), "--seed", "4"]

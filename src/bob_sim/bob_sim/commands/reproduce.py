@@ -25,7 +25,7 @@ from bob_sim.experiments.sweep import MANIFEST, run_sweep
 from bob_sim.scenario.model import MAX_SEED
 from bob_sim.version import code_version
 
-WALL = "wall.json"  # a figure's wall seconds so far, and the machine's load while it ran, over resumed invocations
+WALL = "wall.json"  # a figure's wall seconds so far, the load while it ran and its workers, over resumed invocations
 FRESH = "fresh"  # the sub-directory of a figure's rows holding its held-out cells' fresh replicas
 MORE = "more"  # the sub-directory of the extra replicas of grid points chosen by --at: one sweep per count R
 
@@ -219,7 +219,8 @@ def reproduce(
     fresh_rows = figure.at(fresh_rows, held_out)
     wall = earlier.get("wall_s", 0.0) + (time.perf_counter() - started if ran else 0.0)  # re-analysis is free
     loads = earlier.get("loads", []) + ([load, os.getloadavg()[0]] if ran else [])
-    record.write_text(json.dumps({"wall_s": wall, "loads": loads}) + "\n")
+    ran_on = workers if ran else earlier.get("workers", workers)  # a re-analysis keeps the workers that ran it
+    record.write_text(json.dumps({"wall_s": wall, "loads": loads, "workers": ran_on}) + "\n")
     data = Data(choice, figure.table(fresh_rows))
     found = with_projections(figure.check(data), data, figure.check)
     pictures = report_dir / figures_name(mode)
@@ -233,7 +234,7 @@ def reproduce(
     cpu = all("cpu_s" in r for r in every)  # rows written before the CPU time was recorded have only elapsed_s
     core_s = sum(r["cpu_s"] if cpu else r["elapsed_s"] for r in every)
     versions = tuple(sorted({r["version"] for r in every}))
-    timing = Timing(wall, core_s, len(every), settings.steps, workers, "CPU" if cpu else "wall", tuple(loads), versions)
+    timing = Timing(wall, core_s, len(every), settings.steps, ran_on, "CPU" if cpu else "wall", tuple(loads), versions)
     lost = lost_runs(rows, figure.keys) + lost_runs(fresh_rows, figure.keys)
     extra = {p: c.replicas for p, c in choice.items() if c.replicas > settings.replicas}
     return section(figure, mode, found, timing, seed, len(held_out), lost, extra)

@@ -130,7 +130,7 @@ def section(
         lost_text(figure, lost, timing.runs),
         "",
         f"Measured: {timing.wall_s:.0f} s wall (summed over the invocations that ran to their end; one stopped "
-        f"midway records none) on {timing.workers} workers, "
+        f"midway records none) on {timing.workers} worker{'s' if timing.workers != 1 else ''}, "
         f"{timing.core_s:.0f} core-s of simulation over {timing.runs} runs ({1e6 * per_step:.1f} µs per step, "
         f"{timing.clock} time of the runs{_inflated(timing.clock)}). "
         f"The full settings ({len(figure.full.grid)} points x {figure.full.replicas} replicas, at most "
