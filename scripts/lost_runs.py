@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bob_sim.commands.reproduce import MORE
 from bob_sim.engine.batch import BatchSimulation
 from bob_sim.experiments.figure import Data
 from bob_sim.experiments.figures import select
@@ -42,7 +43,7 @@ def sweep_of(directory: Path) -> tuple[list[dict], dict]:
 
 def extra_parts(figure_runs: Path) -> list[str]:
     """The sub-directories of a figure's rows holding extra replicas of chosen grid points (`--at`): more/R."""
-    return sorted(str(path.relative_to(figure_runs)) for path in figure_runs.glob("more/*") if path.is_dir())
+    return sorted(str(path.relative_to(figure_runs)) for path in (figure_runs / MORE).glob("*") if path.is_dir())
 
 
 def longest_unseen(unseen: np.ndarray) -> tuple[int, int]:

@@ -14,7 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings, Verdict
+from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings, Verdict, table
 from bob_sim.experiments.figure import FRESH_FIRST, Figure
 from bob_sim.experiments.lost import FLOOR, LOST_SHARE, LostRun
 from bob_sim.experiments.projection import FACTORS
@@ -239,9 +239,7 @@ def glance(counts: dict[str, dict[str, int]]) -> str:
     kinds = [v.value for v in Verdict]
     rows = [[name, *(c.get(k, 0) for k in kinds)] for name, c in counts.items()]
     total = ["**all**", *(sum(c.get(k, 0) for c in counts.values()) for k in kinds)]
-    lines = ["| section | " + " | ".join(kinds) + " |", "|---" * (len(kinds) + 1) + "|"]
-    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in [*rows, total]]
-    return "\n".join(["### Verdicts at a glance", "", *lines, ""]) + "\n"
+    return "\n".join(["### Verdicts at a glance", "", *table(["section", *kinds], [*rows, total]), ""]) + "\n"
 
 
 def cost_section(costs: dict[str, dict], bench: dict | None) -> str:
