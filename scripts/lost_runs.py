@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bob_sim.commands.reproduce import MORE
+from bob_sim.commands.reproduce import MORE, stored_rows
 from bob_sim.engine.batch import BatchSimulation
 from bob_sim.experiments.figure import Data
 from bob_sim.experiments.figures import select
@@ -101,9 +101,7 @@ def replay(manifest: dict, row: dict, window: int) -> dict:
 def verdicts(runs: Path, figure_name: str) -> list[str]:
     """The claims of one figure whose verdict changes when its lost runs are left out."""
     figure = select(figure_name)[0]
-    grid, fresh = (sweep_of(runs / figure_name / part)[0] for part in ("", "fresh"))
-    for part in extra_parts(runs / figure_name):  # the extra replicas of points chosen by --at join their cells
-        grid += sweep_of(runs / figure_name / part)[0]
+    grid, fresh = stored_rows(runs / figure_name)
 
     def found(grid_rows: list[dict], fresh_rows: list[dict]):
         choice = figure.table(grid_rows)

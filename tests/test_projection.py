@@ -4,7 +4,7 @@ import pytest
 
 from bob_sim.experiments.claims import Comparison, Findings, Verdict, claim
 from bob_sim.experiments.figure import Cell, Data
-from bob_sim.experiments.projection import FACTORS, multiplied, projected, with_projections
+from bob_sim.experiments.projection import FACTORS, at_points, multiplied, projected, with_projections
 from bob_sim.experiments.statistics import Estimate
 
 
@@ -24,6 +24,17 @@ def test_a_multiplied_cell_keeps_its_means_and_shrinks_its_errors() -> None:
     assert grown.xi.se == pytest.approx(0.01) and grown.xi.df == grown.theta.df == 39.0
     data = projected(Data({"a": cell(0.3, 0.02)}, {"a": cell(0.2, 0.04, 20)}), 16)
     assert data.choice["a"].xi.se == pytest.approx(0.005) and data.fresh["a"].replicas == 320
+
+
+def test_the_points_chosen_get_the_replicas_asked_for_and_the_rest_stay_as_measured() -> None:
+    data = Data({"a": cell(0.3, 0.02), "b": cell(0.4, 0.02), "c": cell(0.5, 0.02, 40)}, {"a": cell(0.2, 0.04)})
+    grown = at_points(data, {"a", "c"}, 40)
+    a = grown.choice["a"]
+    assert (a.replicas, a.xi.value, a.xi.df, a.theta.df) == (40, 0.3, 39.0, 39.0)
+    assert a.xi.se == pytest.approx(0.01) and a.theta.se == pytest.approx(0.01)
+    assert grown.choice["b"] == data.choice["b"]  # not chosen
+    assert grown.choice["c"] == data.choice["c"]  # has as many already
+    assert grown.fresh == data.fresh
 
 
 def test_an_undecided_claim_says_at_which_multiple_it_would_be_decided() -> None:

@@ -165,6 +165,26 @@ def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path
     capsys.readouterr()
 
 
+def test_the_plan_says_what_extra_replicas_at_chosen_points_would_decide(tmp_path: Path, tiny_figures, capsys) -> None:
+    out, docs = tmp_path / "runs", tmp_path / "docs"
+    args = ["reproduce", "--figure", "split-k", "--quick", "--out", str(out)]
+    plan = [*args, "--plan", "--at", "k=6", "--at-replicas", "40"]
+    assert main(plan) == 0
+    assert f"No rows in {out / 'split-k'} yet" in capsys.readouterr().out
+    assert main([*args, "--workers", "1", "--report", str(docs)]) == 0
+    section = (docs / "REPORT-quick.md").read_text().split("<!-- section: split-k -->")[1]
+    reported = re.findall(r"^\| (.+?) \| \*\*(supported|not supported|undecided)\*\* \|", section, re.MULTILINE)
+    capsys.readouterr()
+    assert main(plan) == 0
+    lines = capsys.readouterr().out.splitlines()
+    claims = lines[lines.index(f"With 40 replicas at the 2 points (means and spread as in {out / 'split-k'}):") + 1 :]
+    assert len(claims) == len(reported) >= 2
+    for line, (text, verdict) in zip(claims, reported, strict=True):  # each claim: its verdict now -> then
+        then = re.match(rf"  {verdict} -> (supported|not supported|undecided): ", line)
+        assert then and line[then.end() :].startswith(text), line
+    assert not (out / "split-k" / "more").exists()  # nothing ran
+
+
 def test_bad_at_arguments_exit_2_naming_the_allowed_values(tmp_path: Path, tiny_figures, capsys) -> None:
     base = ["reproduce", "--quick", "--workers", "1", "--out", str(tmp_path)]
     for extra, named in (

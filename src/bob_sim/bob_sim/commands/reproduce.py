@@ -15,13 +15,14 @@ from pathlib import Path
 
 from bob_interfaces.validation import ParameterError, check_int
 from bob_sim.experiments import figures as registry
+from bob_sim.experiments.claims import Verdict
 from bob_sim.experiments.figure import FRESH_FIRST, REPLICAS, Cell, Data, Figure
 from bob_sim.experiments.grid import parse_axis
 from bob_sim.experiments.lost import lost_runs
-from bob_sim.experiments.projection import with_projections
+from bob_sim.experiments.projection import at_points, with_projections
 from bob_sim.experiments.report import RunInfo, Timing, figures_name, section, write_report
 from bob_sim.experiments.statistics import LEVEL
-from bob_sim.experiments.sweep import MANIFEST, run_sweep
+from bob_sim.experiments.sweep import MANIFEST, RowStore, run_sweep
 from bob_sim.scenario.model import MAX_SEED
 from bob_sim.version import code_version
 
@@ -59,7 +60,10 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--at-replicas", type=int, metavar="R", help="replicas in all of the points --at chooses (more than the grid's)"
     )
     parser.add_argument("--resume", action="store_true", help="complete the sweeps already in --out")
-    parser.add_argument("--plan", action="store_true", help="print the runs each figure needs, and run nothing")
+    parser.add_argument(
+        "--plan", action="store_true",
+        help="print the runs each figure needs (with --at: what they would decide, from the rows in --out), run none",
+    )  # fmt: skip
     parser.set_defaults(handler=handle)
 
 
@@ -73,10 +77,12 @@ def handle(args: argparse.Namespace) -> int:
         chosen = [figure.with_replicas(args.replicas) for figure in chosen]
     mode = "quick" if args.quick else "full"
     more = chosen_points(args, chosen)
+    out = args.out or Path("results") / f"reproduce-{mode}"
     if args.plan:
         print(plan(chosen, args.quick, more))
+        if more:
+            print(what_more_decides(chosen[0], out / chosen[0].name, more))
         return 0
-    out = args.out or Path("results") / f"reproduce-{mode}"
     report_dir = args.report or out
     load, cores = os.getloadavg()[0], os.cpu_count() or 1
     with cluster(args.scheduler, args.workers) as (address, workers):
@@ -135,6 +141,33 @@ def plan(chosen: list[Figure], quick: bool, more: More | None = None) -> str:
         lines.append(f"{'more (--at)':<17} {extra:>9,}  {'':>20}  {extra:>10,}  ({len(more.points)} points)")
     lines.append(f"{'all':<17} {'':>9}  {'':>20}  {total:>10,}")
     return "\n".join(lines)
+
+
+def what_more_decides(figure: Figure, directory: Path, more: More) -> str:
+    """Each claim's verdict on the rows so far, and what it would be if the points --at chooses had --at-replicas
+    replicas with their means and spread as measured (a planning figure, like the report's projections)."""
+    grid_rows, fresh_rows = stored_rows(directory)
+    if not grid_rows:
+        return f"No rows in {directory} yet: run the figure first to see what the extra replicas would decide."
+    choice = figure.table(grid_rows)
+    try:
+        data = Data(choice, figure.table(figure.at(fresh_rows, figure.held_out(choice))))
+        now, then = figure.check(data).claims, figure.check(at_points(data, more.points, more.replicas)).claims
+    except (KeyError, ValueError) as error:  # a held-out cell without its fresh replicas yet
+        return f"The rows in {directory} cannot be judged yet ({error!r}): complete the figure with --resume first."
+    lines = [f"With {more.replicas} replicas at the {len(more.points)} points (means and spread as in {directory}):"]
+    for a, b in zip(now, then, strict=True):
+        numbers = f" ({b.numbers})" if a.verdict != b.verdict or b.verdict is Verdict.UNDECIDED else ""
+        lines.append(f"  {a.verdict} -> {b.verdict}: {a.text}{numbers}")
+    return "\n".join(lines)
+
+
+def stored_rows(directory: Path) -> tuple[list[dict], list[dict]]:
+    """A figure's rows on disk: its grid's with the extra replicas of --at (more/R) joined, and its fresh ones."""
+    grid_rows = RowStore(directory, None).load()
+    for extra in sorted(path for path in (directory / MORE).glob("*") if path.is_dir()):
+        grid_rows += RowStore(extra, None).load()
+    return grid_rows, RowStore(directory / FRESH, None).load()
 
 
 def command(args: argparse.Namespace, out: Path, report_dir: Path) -> str:

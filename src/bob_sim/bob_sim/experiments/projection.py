@@ -10,7 +10,7 @@ Nothing here runs a simulation or touches a file.
 """
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import replace
 from typing import TypeVar
 
@@ -25,12 +25,19 @@ P = TypeVar("P", bound=tuple)
 
 def multiplied(cell: Cell, factor: int) -> Cell:
     """The cell as `factor` times its replicas would give it, if their mean and spread stayed as measured."""
-    replicas = cell.replicas * factor
-    return Cell(_multiplied(cell.xi, factor, replicas), _multiplied(cell.theta, factor, replicas), replicas)
+    return with_replicas(cell, cell.replicas * factor)
 
 
-def _multiplied(value: Estimate, factor: int, replicas: int) -> Estimate:
-    return Estimate(value.value, value.se / math.sqrt(factor), replicas - 1.0)
+def with_replicas(cell: Cell, replicas: int) -> Cell:
+    """The cell as `replicas` replicas in all would give it (a cell with as many already stays as it is)."""
+    if replicas <= cell.replicas:
+        return cell
+    shrink = math.sqrt(cell.replicas / replicas)
+    return Cell(_grown(cell.xi, shrink, replicas), _grown(cell.theta, shrink, replicas), replicas)
+
+
+def _grown(value: Estimate, shrink: float, replicas: int) -> Estimate:
+    return Estimate(value.value, value.se * shrink, replicas - 1.0)
 
 
 def projected(data: Data[P], factor: int) -> Data[P]:
@@ -40,6 +47,13 @@ def projected(data: Data[P], factor: int) -> Data[P]:
 
 def _each(cells: Mapping[P, Cell], factor: int) -> dict[P, Cell]:
     return {point: multiplied(cell, factor) for point, cell in cells.items()}
+
+
+def at_points(data: Data[P], points: Collection[P], replicas: int) -> Data[P]:
+    """The data with the grid cells at `points` at `replicas` replicas in all (`--at`, `--at-replicas`); the other
+    cells and the fresh ones as measured."""
+    choice = {point: with_replicas(cell, replicas) if point in points else cell for point, cell in data.choice.items()}
+    return Data(choice, dict(data.fresh))
 
 
 def with_projections(found: Findings, data: Data[P], check: Callable[[Data[P]], Findings]) -> Findings:
