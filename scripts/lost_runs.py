@@ -24,7 +24,6 @@ import numpy as np
 
 from bob_sim.commands.reproduce import MORE, stored_rows
 from bob_sim.engine.batch import BatchSimulation
-from bob_sim.experiments.figure import Data
 from bob_sim.experiments.figures import select
 from bob_sim.experiments.lost import lost_runs
 from bob_sim.scenario import load_scenario
@@ -104,8 +103,7 @@ def verdicts(runs: Path, figure_name: str) -> list[str]:
     grid, fresh = stored_rows(runs / figure_name)
 
     def found(grid_rows: list[dict], fresh_rows: list[dict]):
-        choice = figure.table(grid_rows)
-        return figure.check(Data(choice, figure.table(figure.at(fresh_rows, figure.held_out(choice)))))
+        return figure.check(figure.data(grid_rows, fresh_rows))
 
     def kept(rows: list[dict]) -> list[dict]:
         lost = {id(run.row) for run in lost_runs(rows, figure.keys)}

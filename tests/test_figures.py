@@ -261,6 +261,21 @@ def test_split_k_values_the_chosen_cells_on_fresh_replicas_only() -> None:
     assert verdicts(noisy) == [U, U, U]
 
 
+def test_a_figures_data_keeps_fresh_rows_of_held_out_cells_only() -> None:
+    figure = split_k.FIGURE
+    first, *others = figure.quick.grid
+
+    def rows(points, replicas, xi: float) -> list[dict]:
+        return [{**figure.overrides(p), "replica": r, "xi": xi, "theta": 0.3} for p in points for r in replicas]
+
+    grid = rows([first], range(4), 0.9) + rows(others, range(3), 0.3)  # the first cell is best, on 4 replicas
+    held = set(figure.held_out(figure.table(grid)))
+    stray = next(p for p in others if p not in held)
+    data = figure.data(grid, rows([first, stray], range(1000, 1002), 0.5))
+    assert first in held and data.choice[first].replicas == 4 and set(data.fresh) == {first}
+    assert data.fresh[first].xi.value == 0.5 and data.fresh[first].replicas == 2
+
+
 def test_a_check_refuses_an_optimum_without_fresh_replicas() -> None:
     data = synthetic(memory.FIGURE, lambda p: (MEMORY_SHAPE[p.t_mem], 0.3))
     with pytest.raises(ValueError, match="no fresh replicas"):

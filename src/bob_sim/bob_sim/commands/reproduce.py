@@ -149,9 +149,8 @@ def what_more_decides(figure: Figure, directory: Path, more: More) -> str:
     grid_rows, fresh_rows = stored_rows(directory)
     if not grid_rows:
         return f"No rows in {directory} yet: run the figure first to see what the extra replicas would decide."
-    choice = figure.table(grid_rows)
     try:
-        data = Data(choice, figure.table(figure.at(fresh_rows, figure.held_out(choice))))
+        data = figure.data(grid_rows, fresh_rows)
         now, then = figure.check(data).claims, figure.check(at_points(data, more.points, more.replicas)).claims
     except (KeyError, ValueError) as error:  # a held-out cell without its fresh replicas yet
         return f"The rows in {directory} cannot be judged yet ({error!r}): complete the figure with --resume first."
@@ -254,7 +253,7 @@ def reproduce(
     loads = earlier.get("loads", []) + ([load, os.getloadavg()[0]] if ran else [])
     ran_on = workers if ran else earlier.get("workers", workers)  # a re-analysis keeps the workers that ran it
     record.write_text(json.dumps({"wall_s": wall, "loads": loads, "workers": ran_on}) + "\n")
-    data = Data(choice, figure.table(fresh_rows))
+    data = figure.data(rows, fresh_rows)
     found = with_projections(figure.check(data), data, figure.check)
     pictures = report_dir / figures_name(mode)
     write_points(pictures / f"{figure.name}.csv", figure, data, settings.steps, seed)

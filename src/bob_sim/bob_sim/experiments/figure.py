@@ -115,6 +115,11 @@ class Figure(Generic[P, F]):
         wanted = set(points)
         return [row for row in rows if self.point(*(row[k] for k in self.keys)) in wanted]
 
+    def data(self, grid_rows: Iterable[Mapping], fresh_rows: Iterable[Mapping]) -> Data[P]:
+        """The grid's cells, and the fresh replicas of the cells they hold out (fresh rows elsewhere are left out)."""
+        choice = self.table(grid_rows)
+        return Data(choice, self.table(self.at(fresh_rows, self.held_out(choice))))
+
     def runs(self, quick: bool) -> tuple[int, int]:
         """(grid runs, fresh runs) of a mode, counting one held-out cell per selection (none coinciding)."""
         settings = self.settings(quick)
