@@ -37,6 +37,13 @@ def test_the_points_chosen_get_the_replicas_asked_for_and_the_rest_stay_as_measu
     assert grown.fresh == data.fresh
 
 
+def test_with_fresh_the_chosen_held_out_cells_get_the_fresh_replicas_and_the_grid_stays() -> None:
+    data = Data({"a": cell(0.3, 0.02), "b": cell(0.4, 0.02)}, {"a": cell(0.2, 0.04), "b": cell(0.5, 0.04)})
+    grown = at_points(data, {"a", "z"}, 160, fresh=True)  # "z" is held out nowhere: left out
+    assert grown.fresh["a"].replicas == 160 and grown.fresh["a"].xi.se == pytest.approx(0.01)
+    assert grown.fresh["b"] == data.fresh["b"] and grown.choice == data.choice and "z" not in grown.fresh
+
+
 def test_an_undecided_claim_says_at_which_multiple_it_would_be_decided() -> None:
     # b - a = 0.025 with SE 0.0141 and 18 degrees of freedom: the 95% interval reaches 0.025 - 0.030 < 0 at 10
     # replicas; at 2x, SE 0.01 and 38 degrees of freedom, it starts at 0.025 - 0.020 > 0.

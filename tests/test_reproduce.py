@@ -165,6 +165,36 @@ def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path
     capsys.readouterr()
 
 
+def test_more_fresh_replicas_at_chosen_held_out_cells_value_them_and_stay(tmp_path: Path, tiny_figures, capsys) -> None:
+    out, docs = tmp_path / "runs", tmp_path / "docs"
+    args = ["reproduce", "--figure", "split-k", "--quick", "--workers", "1", "--out", str(out), "--report", str(docs)]
+    fresh = ["--at", "k=6", "--at", "k_fast=6", "--at-fresh", "--at-replicas", "5"]
+    assert main([*args, *fresh]) == 2  # no rows yet: no held-out cell to choose
+    assert "at least one of the 0 cells that the rows in" in capsys.readouterr().err
+    assert main(args) == 0
+    grid_rows, fresh_rows = rows(out / "split-k" / "results.jsonl"), rows(out / "split-k" / "fresh" / "results.jsonl")
+    capsys.readouterr()
+    assert main([*args, "--plan", *fresh]) == 0
+    assert "more fresh (--at)                               2           2  (1 points)" in capsys.readouterr().out
+    assert main([*args, "--resume", *fresh]) == 0
+    extra = rows(out / "split-k" / "fresh" / "more" / "5" / "results.jsonl")  # the common k = 6 is held out
+    assert sorted((r["fleet.k"], r["fleet.k_fast"], r["replica"]) for r in extra) == [(6, 6, 1003), (6, 6, 1004)]
+    assert rows(out / "split-k" / "results.jsonl") == grid_rows and not (out / "split-k" / "more").exists()
+    assert rows(out / "split-k" / "fresh" / "results.jsonl") == fresh_rows
+
+    def replicas() -> dict[tuple[str, str, str], str]:
+        with (docs / "figures-quick" / "split-k.csv").open() as handle:
+            return {(r["fleet.k"], r["fleet.k_fast"], r["replicas_of"]): r["replicas"] for r in csv.DictReader(handle)}
+
+    assert replicas()["6", "6", "fresh"] == "5" and replicas()["2", "2", "fresh"] == "3"
+    assert replicas()["6", "6", "grid"] == "2"
+    assert "1 held-out cells have more fresh replicas" in (docs / "REPORT-quick.md").read_text()
+    assert main([*args, "--resume"]) == 0  # re-analysis without --at keeps them
+    assert replicas()["6", "6", "fresh"] == "5"
+    assert main([*args, "--resume", "--at", "k=6", "--at-fresh", "--at-replicas", "3"]) == 2  # not above the fresh 3
+    assert "--at-replicas=3" in capsys.readouterr().err
+
+
 def test_the_plan_says_what_extra_replicas_at_chosen_points_would_decide(tmp_path: Path, tiny_figures, capsys) -> None:
     out, docs = tmp_path / "runs", tmp_path / "docs"
     args = ["reproduce", "--figure", "split-k", "--quick", "--out", str(out)]

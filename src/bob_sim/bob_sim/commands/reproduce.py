@@ -28,7 +28,7 @@ from bob_sim.version import code_version
 
 WALL = "wall.json"  # a figure's wall seconds so far, the load while it ran and its workers, over resumed invocations
 FRESH = "fresh"  # the sub-directory of a figure's rows holding its held-out cells' fresh replicas
-MORE = "more"  # the sub-directory of the extra replicas of grid points chosen by --at: one sweep per count R
+MORE = "more"  # the sub-directory of the extra replicas of the points chosen by --at: one sweep per count R
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -59,6 +59,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--at-replicas", type=int, metavar="R", help="replicas in all of the points --at chooses (more than the grid's)"
     )
+    parser.add_argument(
+        "--at-fresh", action="store_true",
+        help="with --at: choose among the held-out cells of the rows in --out and give them R fresh replicas in all "
+        "(more than the figure's fresh ones), on which they are valued",
+    )  # fmt: skip
     parser.add_argument("--resume", action="store_true", help="complete the sweeps already in --out")
     parser.add_argument(
         "--plan", action="store_true",
@@ -76,8 +81,8 @@ def handle(args: argparse.Namespace) -> int:
         check_int("--replicas", args.replicas, 2)
         chosen = [figure.with_replicas(args.replicas) for figure in chosen]
     mode = "quick" if args.quick else "full"
-    more = chosen_points(args, chosen)
     out = args.out or Path("results") / f"reproduce-{mode}"
+    more = chosen_points(args, chosen, out)
     if args.plan:
         print(plan(chosen, args.quick, more))
         if more:
@@ -98,18 +103,22 @@ def handle(args: argparse.Namespace) -> int:
 
 @dataclass(frozen=True)
 class More:
-    """Grid points to be given `replicas` replicas in all (--at, --at-replicas)."""
+    """Points to be given `replicas` replicas in all (--at, --at-replicas): grid points, or with `fresh` held-out
+    cells, whose fresh replicas these are (--at-fresh)."""
 
     points: list[tuple]
     replicas: int
+    fresh: bool = False
 
 
-def chosen_points(args: argparse.Namespace, chosen: list[Figure]) -> More | None:
-    """The points --at chooses and the replicas --at-replicas gives them, checked against the figure's grid."""
-    if not args.at and args.at_replicas is None:
+def chosen_points(args: argparse.Namespace, chosen: list[Figure], out: Path) -> More | None:
+    """The points --at chooses and the replicas --at-replicas gives them, checked against the figure's grid (or
+    with --at-fresh, against the cells that the rows in `out` hold out)."""
+    if not args.at and args.at_replicas is None and not args.at_fresh:
         return None
     if not args.at or args.at_replicas is None:
-        raise ParameterError("--at", " ".join(args.at) or "none", "--at KEY=VALUES together with --at-replicas R")
+        raise ParameterError("--at", " ".join(args.at) or "none", "--at KEY=VALUES together with --at-replicas R "
+                             "(and --at-fresh for fresh replicas)")
     if len(chosen) != 1:
         raise ParameterError("--figure", args.figure, f"one figure with --at: {', '.join(registry.names())}")
     figure = chosen[0]
@@ -117,11 +126,19 @@ def chosen_points(args: argparse.Namespace, chosen: list[Figure]) -> More | None
     for key, _ in axes:
         if key not in figure.keys:
             raise ParameterError("--at", key, f"an axis of {figure.name}: {', '.join(figure.keys)}")
-    points = figure.where(axes, args.quick)
+    settings = figure.settings(args.quick)
+    least = settings.fresh if args.at_fresh else settings.replicas
+    replicas = check_int("--at-replicas", args.at_replicas, least + 1)
+    if args.at_fresh:
+        grid_rows, _ = stored_rows(out / figure.name)
+        candidates = figure.held_out(figure.table(grid_rows)) if grid_rows else []
+        what = f"of the {len(candidates)} cells that the rows in {out / figure.name} hold out"
+    else:
+        candidates, what = list(settings.grid), f"point of {figure.name}"
+    points = figure.where(axes, candidates)
     if not points:
-        raise ParameterError("--at", " ".join(args.at), f"values that choose at least one point of {figure.name}")
-    grid_replicas = figure.settings(args.quick).replicas
-    return More(points, check_int("--at-replicas", args.at_replicas, grid_replicas + 1))
+        raise ParameterError("--at", " ".join(args.at), f"values that choose at least one {what}")
+    return More(points, replicas, args.at_fresh)
 
 
 def plan(chosen: list[Figure], quick: bool, more: More | None = None) -> str:
@@ -136,9 +153,11 @@ def plan(chosen: list[Figure], quick: bool, more: More | None = None) -> str:
             f"{figure.name:<17} {grid:>9,}  {fresh:>20,}  {grid + fresh:>10,}  {figure.settings(quick).steps:>13,}"
         )
     if more:
-        extra = len(more.points) * (more.replicas - chosen[0].settings(quick).replicas)
+        settings = chosen[0].settings(quick)
+        extra = len(more.points) * (more.replicas - (settings.fresh if more.fresh else settings.replicas))
         total += extra
-        lines.append(f"{'more (--at)':<17} {extra:>9,}  {'':>20}  {extra:>10,}  ({len(more.points)} points)")
+        label, grid, fresh = ("more fresh (--at)", "", f"{extra:,}") if more.fresh else ("more (--at)", f"{extra:,}", "")
+        lines.append(f"{label:<17} {grid:>9}  {fresh:>20}  {extra:>10,}  ({len(more.points)} points)")
     lines.append(f"{'all':<17} {'':>9}  {'':>20}  {total:>10,}")
     return "\n".join(lines)
 
@@ -151,7 +170,8 @@ def what_more_decides(figure: Figure, directory: Path, more: More) -> str:
         return f"No rows in {directory} yet: run the figure first to see what the extra replicas would decide."
     try:
         data = figure.data(grid_rows, fresh_rows)
-        now, then = figure.check(data).claims, figure.check(at_points(data, more.points, more.replicas)).claims
+        grown_data = at_points(data, more.points, more.replicas, more.fresh)
+        now, then = figure.check(data).claims, figure.check(grown_data).claims
     except (KeyError, ValueError) as error:  # a held-out cell without its fresh replicas yet
         return f"The rows in {directory} cannot be judged yet ({error!r}): complete the figure with --resume first."
     lines = [f"With {more.replicas} replicas at the {len(more.points)} points (means and spread as in {directory}):"]
@@ -162,11 +182,15 @@ def what_more_decides(figure: Figure, directory: Path, more: More) -> str:
 
 
 def stored_rows(directory: Path) -> tuple[list[dict], list[dict]]:
-    """A figure's rows on disk: its grid's with the extra replicas of --at (more/R) joined, and its fresh ones."""
-    grid_rows = RowStore(directory, None).load()
+    """A figure's rows on disk: its grid's and its fresh ones, each with the extra replicas of --at (more/R) joined."""
+    return _joined(directory), _joined(directory / FRESH)
+
+
+def _joined(directory: Path) -> list[dict]:
+    rows = RowStore(directory, None).load()
     for extra in sorted(path for path in (directory / MORE).glob("*") if path.is_dir()):
-        grid_rows += RowStore(extra, None).load()
-    return grid_rows, RowStore(directory / FRESH, None).load()
+        rows += RowStore(extra, None).load()
+    return rows
 
 
 def command(args: argparse.Namespace, out: Path, report_dir: Path) -> str:
@@ -213,7 +237,8 @@ def reproduce(
     more: More | None = None,
 ) -> str:
     """Run one figure's grid, the extra replicas of the points chosen by --at (and by earlier invocations), then its
-    held-out cells on fresh replicas; write its CSV and PNG; return its report section."""
+    held-out cells on fresh replicas (and the extra ones --at-fresh asks for); write its CSV and PNG; return its
+    report section."""
     settings = figure.settings(mode == "quick")
     overrides = {**figure.fixed, "run.steps": settings.steps, "run.seed": seed}
     directory = out / figure.name
@@ -239,8 +264,9 @@ def reproduce(
         ran += done_so_far[-1] - done_so_far[0]
         return rows
 
+    grid_more, fresh_more = (None, more) if more and more.fresh else (more, None)
     rows = sweep(figure.name, [figure.overrides(p) for p in settings.grid], settings.replicas, directory)
-    for where, cells, replicas, first in more_sweeps(directory / MORE, figure, more, settings.replicas, resume):
+    for where, cells, replicas, first in more_sweeps(directory / MORE, figure, grid_more, 0, settings.replicas, resume):
         rows += sweep(f"{figure.name} more", cells, replicas, where, first)
     choice = figure.table(rows)
     held_out = list(figure.held_out(choice))
@@ -248,6 +274,9 @@ def reproduce(
     fresh_rows = (
         sweep(f"{figure.name} fresh", fresh_grid, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []
     )
+    fresh_root = directory / FRESH / MORE
+    for where, cells, replicas, first in more_sweeps(fresh_root, figure, fresh_more, FRESH_FIRST, settings.fresh, resume):
+        fresh_rows += sweep(f"{figure.name} fresh more", cells, replicas, where, first)
     fresh_rows = figure.at(fresh_rows, held_out)
     wall = earlier.get("wall_s", 0.0) + (time.perf_counter() - started if ran else 0.0)  # re-analysis is free
     loads = earlier.get("loads", []) + ([load, os.getloadavg()[0]] if ran else [])
@@ -269,22 +298,24 @@ def reproduce(
     timing = Timing(wall, core_s, len(every), settings.steps, ran_on, "CPU" if cpu else "wall", tuple(loads), versions)
     lost = lost_runs(rows, figure.keys) + lost_runs(fresh_rows, figure.keys)
     extra = {p: c.replicas for p, c in choice.items() if c.replicas > settings.replicas}
-    return section(figure, mode, found, timing, seed, len(held_out), lost, extra)
+    fresh_extra = {p: c.replicas for p, c in data.fresh.items() if c.replicas > settings.fresh}
+    return section(figure, mode, found, timing, seed, len(held_out), lost, extra, fresh_extra)
 
 
 def more_sweeps(
-    root: Path, figure: Figure, more: More | None, grid_replicas: int, resume: bool
+    root: Path, figure: Figure, more: More | None, base: int, replicas: int, resume: bool
 ) -> list[tuple[Path, list[dict], int, int]]:
     """(directory, grid, replicas, first replica) of each sweep of extra replicas: one directory per count R under
-    `root`, whose points get replicas up to R - 1 (from the grid's count when it began); those of earlier invocations
-    (with --resume) and the one --at asks for, grown by its points."""
+    `root`, whose points get R replicas in all, numbered from `base` (0 for the grid's, FRESH_FIRST for fresh ones),
+    the new ones from `base + replicas` (the count when it began); those of earlier invocations (with --resume) and
+    the one --at asks for, grown by its points."""
     asked = {root / str(more.replicas): [figure.overrides(p) for p in more.points]} if more else {}
     earlier = [path for path in root.glob("*") if (path / MANIFEST).exists()] if resume else []
     sweeps = []
     for where in sorted({*earlier, *asked}):
         cells, before = grown(where, asked.get(where, []), resume)
-        first = before.get("first_replica", grid_replicas)
-        sweeps.append((where, cells, int(where.name) - first, first))
+        first = before.get("first_replica", base + replicas)
+        sweeps.append((where, cells, int(where.name) - (first - base), first))
     return sweeps
 
 

@@ -106,9 +106,9 @@ class Figure(Generic[P, F]):
             cells[point] = Cell(xi, theta, len(members))
         return cells
 
-    def where(self, axes: Sequence[tuple[str, Sequence[object]]], quick: bool) -> list[P]:
-        """The grid points of a mode whose value on each (configuration key, values) axis is among the values."""
-        return [p for p in self.settings(quick).grid if all(self.overrides(p)[k] in values for k, values in axes)]
+    def where(self, axes: Sequence[tuple[str, Sequence[object]]], points: Iterable[P]) -> list[P]:
+        """The points whose value on each (configuration key, values) axis is among the values."""
+        return [p for p in points if all(self.overrides(p)[k] in values for k, values in axes)]
 
     def at(self, rows: Iterable[Mapping], points: Iterable[P]) -> list[Mapping]:
         """The rows of the given points (the fresh rows of the held-out cells, say)."""

@@ -49,11 +49,13 @@ def _each(cells: Mapping[P, Cell], factor: int) -> dict[P, Cell]:
     return {point: multiplied(cell, factor) for point, cell in cells.items()}
 
 
-def at_points(data: Data[P], points: Collection[P], replicas: int) -> Data[P]:
-    """The data with the grid cells at `points` at `replicas` replicas in all (`--at`, `--at-replicas`); the other
-    cells and the fresh ones as measured."""
-    choice = {point: with_replicas(cell, replicas) if point in points else cell for point, cell in data.choice.items()}
-    return Data(choice, dict(data.fresh))
+def at_points(data: Data[P], points: Collection[P], replicas: int, fresh: bool = False) -> Data[P]:
+    """The data with the grid cells at `points` (with `fresh`, the fresh ones) at `replicas` replicas in all (`--at`,
+    `--at-replicas`, `--at-fresh`); the other cells as measured."""
+    choice, valued = dict(data.choice), dict(data.fresh)
+    cells = valued if fresh else choice
+    cells.update({point: with_replicas(cells[point], replicas) for point in points if point in cells})
+    return Data(choice, valued)
 
 
 def with_projections(found: Findings, data: Data[P], check: Callable[[Data[P]], Findings]) -> Findings:

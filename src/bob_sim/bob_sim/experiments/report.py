@@ -91,8 +91,10 @@ def section(
     held_out: int,
     lost: Sequence[LostRun],
     extra: Mapping[tuple, int] | None = None,
+    fresh_extra: Mapping[tuple, int] | None = None,
 ) -> str:
-    """The figure's section of the report; `extra` maps the grid points given more replicas (--at) to their count."""
+    """The figure's section of the report; `extra` maps the grid points given more replicas (--at) to their count,
+    `fresh_extra` the held-out cells given more fresh ones (--at-fresh)."""
     settings = figure.settings(mode == "quick")
     pictures = figures_name(mode)
     fixed = ", ".join(f"{k} = {v}" for k, v in figure.fixed.items())
@@ -108,7 +110,8 @@ def section(
         "valued."
         if held_out
         else ""
-    ) + _extra_text(figure, extra or {})
+    ) + _extra_text(figure, extra or {}, "grid points have more replicas", "--at")
+    fresh += _extra_text(figure, fresh_extra or {}, "held-out cells have more fresh replicas", "--at-fresh")
     lines = [
         f"## {figure.name}: {figure.title}",
         "",
@@ -150,7 +153,7 @@ def section(
     return "\n".join(lines)
 
 
-def _extra_text(figure: Figure, extra: Mapping[tuple, int]) -> str:
+def _extra_text(figure: Figure, extra: Mapping[tuple, int], what: str, option: str) -> str:
     if not extra:
         return ""
     named = "; ".join(
@@ -158,7 +161,7 @@ def _extra_text(figure: Figure, extra: Mapping[tuple, int]) -> str:
         for point, count in extra.items()
     )
     return (
-        f" {len(extra)} grid points have more replicas (their count in brackets; `--at`), chosen because tests on "
+        f" {len(extra)} {what} (their count in brackets; `{option}`), chosen because tests on "
         f"them were undecided: {named}. A second look at chosen points, which the {LEVEL:.0%} rule does not "
         "correct for."
     )
