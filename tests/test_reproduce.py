@@ -162,7 +162,13 @@ def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path
     assert len(rows(out / "split-k" / "more" / "4" / "results.jsonl")) == 4
     assert main([*args, "--resume", "--replicas", "3"]) == 0  # the grid grows into the extra replicas: counted once
     assert replicas() == {("2", "2"): "3", ("2", "6"): "3", ("6", "2"): "4", ("6", "6"): "4"}
+    args += ["--resume", "--replicas", "3"]
+    assert main([*args, "--at", "k=6", "--at", "k_fast=6", "--at-replicas", "6"]) == 0  # on from more/4: none twice
+    assert sorted(r["replica"] for r in rows(out / "split-k" / "more" / "6" / "results.jsonl")) == [4, 5]
+    assert replicas()["6", "6"] == "6"
     capsys.readouterr()
+    assert main([*args, "--at", "k=2", "--at", "k_fast=6", "--at-replicas", "6"]) == 2  # (2,6) has 3; more/6 begins at 4
+    assert "--at-replicas=6" in capsys.readouterr().err
 
 
 def test_more_fresh_replicas_at_chosen_held_out_cells_value_them_and_stay(tmp_path: Path, tiny_figures, capsys) -> None:

@@ -306,16 +306,30 @@ def more_sweeps(
     root: Path, figure: Figure, more: More | None, base: int, replicas: int, resume: bool
 ) -> list[tuple[Path, list[dict], int, int]]:
     """(directory, grid, replicas, first replica) of each sweep of extra replicas: one directory per count R under
-    `root`, whose points get R replicas in all, numbered from `base` (0 for the grid's, FRESH_FIRST for fresh ones),
-    the new ones from `base + replicas` (the count when it began); those of earlier invocations (with --resume) and
-    the one --at asks for, grown by its points."""
+    `root`, whose points get R replicas in all, numbered from `base` (0 for the grid's, FRESH_FIRST for fresh ones);
+    those of earlier invocations (with --resume) and the one --at asks for, grown by its points. A new sweep starts
+    from the fewest replicas its points have so far (`replicas`, or an earlier sweep's smaller R), so that no run
+    is made twice; a point added to an earlier sweep must have as many as that sweep started from."""
     asked = {root / str(more.replicas): [figure.overrides(p) for p in more.points]} if more else {}
-    earlier = [path for path in root.glob("*") if (path / MANIFEST).exists()] if resume else []
+    earlier = {path: json.loads((path / MANIFEST).read_text())["grid"] for path in root.glob("*")
+               if (path / MANIFEST).exists()} if resume else {}  # fmt: skip
+
+    def reached(cell: dict, below: int) -> int:
+        """The replicas a point has: the grid's, or those of the largest earlier sweep of fewer than `below`."""
+        stored = json.loads(json.dumps(cell))
+        return max([int(path.name) for path, grid in earlier.items() if int(path.name) < below and stored in grid],
+                   default=replicas)  # fmt: skip
+
     sweeps = []
     for where in sorted({*earlier, *asked}):
         cells, before = grown(where, asked.get(where, []), resume)
-        first = before.get("first_replica", base + replicas)
-        sweeps.append((where, cells, int(where.name) - (first - base), first))
+        total = int(where.name)
+        first = before.get("first_replica", base + replicas) if before else base + min(reached(c, total) for c in cells)
+        short = [c for c in cells if reached(c, total) < first - base]
+        if short:
+            raise ParameterError("--at-replicas", total, f"a count whose earlier sweep (from replica {first}) the "
+                                 f"points reach: {len(short)} of them have fewer replicas; choose another count")
+        sweeps.append((where, cells, total - (first - base), first))
     return sweeps
 
 
