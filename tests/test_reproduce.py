@@ -163,11 +163,14 @@ def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path
     assert main([*args, "--resume", "--replicas", "3"]) == 0  # the grid grows into the extra replicas: counted once
     assert replicas() == {("2", "2"): "3", ("2", "6"): "3", ("6", "2"): "4", ("6", "6"): "4"}
     args += ["--resume", "--replicas", "3"]
+    capsys.readouterr()
+    assert main([*args, "--plan", "--at", "k=6", "--at", "k_fast=6", "--at-replicas", "6"]) == 0  # 4 of 6 there
+    assert re.search(r"^more \(--at\) +2 +2  \(1 points\)$", capsys.readouterr().out, re.MULTILINE)
     assert main([*args, "--at", "k=6", "--at", "k_fast=6", "--at-replicas", "6"]) == 0  # on from more/4: none twice
     assert sorted(r["replica"] for r in rows(out / "split-k" / "more" / "6" / "results.jsonl")) == [4, 5]
     assert replicas()["6", "6"] == "6"
     capsys.readouterr()
-    assert main([*args, "--at", "k=2", "--at", "k_fast=6", "--at-replicas", "6"]) == 2  # (2,6) has 3; more/6 begins at 4
+    assert main([*args, "--at", "k=2", "--at", "k_fast=6", "--at-replicas", "6"]) == 2  # (2,6) has 3, more/6 has 4..
     assert "--at-replicas=6" in capsys.readouterr().err
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from bob_interfaces.validation import ParameterError, check_int
 from bob_sim.experiments import figures as registry
 from bob_sim.experiments.claims import Verdict
-from bob_sim.experiments.figure import FRESH_FIRST, REPLICAS, Cell, Data, Figure
+from bob_sim.experiments.figure import FRESH_FIRST, REPLICAS, Cell, Data, Figure, Settings
 from bob_sim.experiments.grid import parse_axis
 from bob_sim.experiments.lost import lost_runs
 from bob_sim.experiments.projection import at_points, with_projections
@@ -84,7 +84,7 @@ def handle(args: argparse.Namespace) -> int:
     out = args.out or Path("results") / f"reproduce-{mode}"
     more = chosen_points(args, chosen, out)
     if args.plan:
-        print(plan(chosen, args.quick, more))
+        print(plan(chosen, args.quick, more, out))
         if more:
             print(what_more_decides(chosen[0], out / chosen[0].name, more))
         return 0
@@ -117,8 +117,8 @@ def chosen_points(args: argparse.Namespace, chosen: list[Figure], out: Path) -> 
     if not args.at and args.at_replicas is None and not args.at_fresh:
         return None
     if not args.at or args.at_replicas is None:
-        raise ParameterError("--at", " ".join(args.at) or "none", "--at KEY=VALUES together with --at-replicas R "
-                             "(and --at-fresh for fresh replicas)")
+        allowed = "--at KEY=VALUES together with --at-replicas R (and --at-fresh for fresh replicas)"
+        raise ParameterError("--at", " ".join(args.at) or "none", allowed)
     if len(chosen) != 1:
         raise ParameterError("--figure", args.figure, f"one figure with --at: {', '.join(registry.names())}")
     figure = chosen[0]
@@ -141,9 +141,9 @@ def chosen_points(args: argparse.Namespace, chosen: list[Figure], out: Path) -> 
     return More(points, replicas, args.at_fresh)
 
 
-def plan(chosen: list[Figure], quick: bool, more: More | None = None) -> str:
+def plan(chosen: list[Figure], quick: bool, more: More | None = None, out: Path = Path("results")) -> str:
     """A table of the runs each figure needs in this mode (held-out cells counted as if none coincide), and the
-    extra runs of the points --at chooses (counted from the grid's replicas up)."""
+    extra runs of the points --at chooses (counted from the replicas they have in `out`, as the run would)."""
     lines = ["figure            grid runs  fresh runs (at most)  total runs  steps per run"]
     total = 0
     for figure in chosen:
@@ -153,10 +153,13 @@ def plan(chosen: list[Figure], quick: bool, more: More | None = None) -> str:
             f"{figure.name:<17} {grid:>9,}  {fresh:>20,}  {grid + fresh:>10,}  {figure.settings(quick).steps:>13,}"
         )
     if more:
-        settings = chosen[0].settings(quick)
-        extra = len(more.points) * (more.replicas - (settings.fresh if more.fresh else settings.replicas))
+        where = extra_root(out / chosen[0].name, chosen[0].settings(quick), more.fresh)
+        asked = where[0] / str(more.replicas)
+        sweeps = more_sweeps(chosen[0], more, *where, resume=True)
+        extra = len(more.points) * next(replicas for path, _, replicas, _ in sweeps if path == asked)
         total += extra
-        label, grid, fresh = ("more fresh (--at)", "", f"{extra:,}") if more.fresh else ("more (--at)", f"{extra:,}", "")
+        runs = f"{extra:,}"
+        label, grid, fresh = ("more fresh (--at)", "", runs) if more.fresh else ("more (--at)", runs, "")
         lines.append(f"{label:<17} {grid:>9}  {fresh:>20}  {extra:>10,}  ({len(more.points)} points)")
     lines.append(f"{'all':<17} {'':>9}  {'':>20}  {total:>10,}")
     return "\n".join(lines)
@@ -266,7 +269,7 @@ def reproduce(
 
     grid_more, fresh_more = (None, more) if more and more.fresh else (more, None)
     rows = sweep(figure.name, [figure.overrides(p) for p in settings.grid], settings.replicas, directory)
-    for where, cells, replicas, first in more_sweeps(directory / MORE, figure, grid_more, 0, settings.replicas, resume):
+    for where, cells, replicas, first in more_sweeps(figure, grid_more, *extra_root(directory, settings), resume):
         rows += sweep(f"{figure.name} more", cells, replicas, where, first)
     choice = figure.table(rows)
     held_out = list(figure.held_out(choice))
@@ -274,8 +277,8 @@ def reproduce(
     fresh_rows = (
         sweep(f"{figure.name} fresh", fresh_grid, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []
     )
-    fresh_root = directory / FRESH / MORE
-    for where, cells, replicas, first in more_sweeps(fresh_root, figure, fresh_more, FRESH_FIRST, settings.fresh, resume):
+    fresh_sweeps = more_sweeps(figure, fresh_more, *extra_root(directory, settings, True), resume)
+    for where, cells, replicas, first in fresh_sweeps:
         fresh_rows += sweep(f"{figure.name} fresh more", cells, replicas, where, first)
     fresh_rows = figure.at(fresh_rows, held_out)
     wall = earlier.get("wall_s", 0.0) + (time.perf_counter() - started if ran else 0.0)  # re-analysis is free
@@ -302,8 +305,16 @@ def reproduce(
     return section(figure, mode, found, timing, seed, len(held_out), lost, extra, fresh_extra)
 
 
+def extra_root(directory: Path, settings: Settings, fresh: bool = False) -> tuple[Path, int, int]:
+    """(directory, the first replica's number, the replicas so far) of a figure's sweeps of extra grid replicas,
+    or with `fresh` of extra fresh ones."""
+    if fresh:
+        return directory / FRESH / MORE, FRESH_FIRST, settings.fresh
+    return directory / MORE, 0, settings.replicas
+
+
 def more_sweeps(
-    root: Path, figure: Figure, more: More | None, base: int, replicas: int, resume: bool
+    figure: Figure, more: More | None, root: Path, base: int, replicas: int, resume: bool
 ) -> list[tuple[Path, list[dict], int, int]]:
     """(directory, grid, replicas, first replica) of each sweep of extra replicas: one directory per count R under
     `root`, whose points get R replicas in all, numbered from `base` (0 for the grid's, FRESH_FIRST for fresh ones);
@@ -327,8 +338,8 @@ def more_sweeps(
         first = before.get("first_replica", base + replicas) if before else base + min(reached(c, total) for c in cells)
         short = [c for c in cells if reached(c, total) < first - base]
         if short:
-            raise ParameterError("--at-replicas", total, f"a count whose earlier sweep (from replica {first}) the "
-                                 f"points reach: {len(short)} of them have fewer replicas; choose another count")
+            allowed = f"a count whose sweep (from replica {first}) its points reach: {len(short)} have fewer replicas"
+            raise ParameterError("--at-replicas", total, allowed)
         sweeps.append((where, cells, total - (first - base), first))
     return sweeps
 
