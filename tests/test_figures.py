@@ -320,11 +320,11 @@ def test_adaptive_compares_each_rule_with_the_best_fixed_k_and_k14_on_fresh_repl
     assert [groups.count(g) for g in adaptive.GROUPS] == [12, 52, 36]
     assert list(adaptive.SUITE)[:64] == list(adaptive.TUNING | adaptive.HELD_OUT)  # the unseen ones append
     conditions = found.table[found.table.index("") + 3]
-    assert conditions.endswith(f"| {engagement:.2f} | {anchored:.2f} |")  # each rule's ratio to the best fixed k
+    assert conditions.endswith(f"| {engagement:.3f} | {anchored:.3f} |")  # each rule's ratio to the best fixed k
     summary = found.table[2 : found.table.index("")]
     assert len(summary) == 2 * len(set(adaptive.SUITE.values()))  # per departure and rule
     at_goal, above = 12 * (anchored >= 0.95), 12 * (anchored * 0.5 > 0.5 - 0.002 * 6**2)  # k = 14: 6 from the peak
-    assert summary[1] == f"| tuning | anchored | 12 | {anchored:.2f} | {anchored:.2f} | {at_goal} | {above} |"
+    assert summary[1] == f"| tuning | anchored | 12 | {anchored:.3f} | {anchored:.3f} | {at_goal} | {above} |"
 
 
 def test_sea_k_asks_whether_k_star_moves_with_range_and_noise() -> None:

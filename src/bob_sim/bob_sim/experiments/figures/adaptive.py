@@ -144,7 +144,7 @@ def check(data: Data[Point]) -> Findings:
             beat[rule, group(c)].append(Comparison(cell.xi - preset.xi, label=name(c)))
             ratio = cell.xi.value / top.xi.value if top.xi.value else math.nan
             ratios.setdefault((SUITE[c], rule), []).append((ratio, cell.xi.value > preset.xi.value))
-            shares.append(f"{ratio:.2f}")
+            shares.append(f"{ratio:.3f}")
         rows.append([name(c), SUITE[c], b.k, fmt(top.xi), fmt(preset.xi), *(fmt(cell.xi) for cell in rules), *shares])
     for rule in RULES:
         for g in GROUPS:
@@ -173,7 +173,7 @@ def by_departure(ratios: dict[tuple[str, str], list[tuple[float, bool]]]) -> lis
     rows = []
     for (departure, rule), values in ratios.items():
         share = [r for r, _ in values]
-        rows.append([departure, rule, len(values), f"{min(share):.2f}", f"{sum(share) / len(share):.2f}",
+        rows.append([departure, rule, len(values), f"{min(share):.3f}", f"{sum(share) / len(share):.3f}",
                      sum(r >= GOAL for r in share), sum(above for _, above in values)])  # fmt: skip
     return table(["departure", "rule", "conditions", "min / best", "mean / best", f">= {GOAL:.2f}",
                   f"above k = {PRESET_K}"], rows)  # fmt: skip
