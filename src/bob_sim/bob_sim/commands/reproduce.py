@@ -328,8 +328,8 @@ def more_sweeps(
     def reached(cell: dict, below: int) -> int:
         """The replicas a point has: the grid's, or those of the largest earlier sweep of fewer than `below`."""
         stored = json.loads(json.dumps(cell))
-        return max([int(path.name) for path, grid in earlier.items() if int(path.name) < below and stored in grid],
-                   default=replicas)  # fmt: skip
+        return max([replicas, *(int(path.name) for path, grid in earlier.items()
+                                if int(path.name) < below and stored in grid)])  # fmt: skip
 
     sweeps = []
     for where in sorted({*earlier, *asked}):
