@@ -100,7 +100,7 @@ def replay(manifest: dict, row: dict, window: int) -> dict:
 def verdicts(runs: Path, figure_name: str) -> list[str]:
     """The claims of one figure whose verdict changes when its lost runs are left out."""
     figure = select(figure_name)[0]
-    grid, fresh = stored_rows(runs / figure_name)
+    grid, fresh = map(figure.distinct_runs, stored_rows(runs / figure_name))
 
     def found(grid_rows: list[dict], fresh_rows: list[dict]):
         return figure.check(figure.data(grid_rows, fresh_rows))

@@ -327,6 +327,15 @@ def test_adaptive_compares_each_rule_with_the_best_fixed_k_and_k14_on_fresh_repl
     assert summary[1] == f"| tuning | anchored | 12 | {anchored:.3f} | {anchored:.3f} | {at_goal} | {above} |"
 
 
+def test_adaptive_holds_out_the_preset_k_once_where_it_is_the_best_fixed_k() -> None:
+    def means(p):  # Xi(k) peaked at the preset's k in every condition
+        return (0.45 if p.adapt != "none" else 0.5 - 0.002 * (p.k - adaptive.PRESET_K) ** 2), 0.3
+
+    data = synthetic(adaptive.FIGURE, means)
+    assert len(data.fresh) == len(adaptive.FIGURE.held_out(data.choice)) == 3 * len(adaptive.SUITE)
+    assert verdicts(adaptive.check(data)) == [N] * 12  # 0.9 of the best fixed k, and below k = 14
+
+
 def test_sea_k_asks_whether_k_star_moves_with_range_and_noise() -> None:
     def means(p):  # k* = 8 on the ideal sea and with noise; 20 with a short range
         peak = 20 if p.radio_range == 3.0 else 8

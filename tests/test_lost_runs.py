@@ -27,3 +27,11 @@ def test_the_report_names_each_lost_run_or_says_none() -> None:
     text = lost_text(theta_xi.FIGURE, lost_runs(rows, list(theta_xi.FIGURE.keys)), len(rows))
     assert text.endswith(": 1 of 4: targets.count=1, fleet.k=13 replica 3 (Xi 0.171, median 0.520).")
     assert lost_text(theta_xi.FIGURE, [], 4).endswith(": none of 4.")
+
+
+def test_a_lost_replica_met_in_two_sweeps_is_named_and_counted_once() -> None:
+    rows = [row(13, r, 0.52) for r in range(3)] + [row(13, 3, 0.171)]
+    runs = theta_xi.FIGURE.distinct_runs(rows + rows[2:])  # replicas 2 and 3 again, from a second sweep
+    assert [r["replica"] for r in runs] == [0, 1, 2, 3]
+    text = lost_text(theta_xi.FIGURE, lost_runs(runs, list(theta_xi.FIGURE.keys)), len(runs))
+    assert text.endswith(": 1 of 4: targets.count=1, fleet.k=13 replica 3 (Xi 0.171, median 0.520).")

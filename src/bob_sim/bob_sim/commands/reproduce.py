@@ -299,10 +299,11 @@ def reproduce(
     core_s = sum(r["cpu_s"] if cpu else r["elapsed_s"] for r in every)
     versions = tuple(sorted({r["version"] for r in every}))
     timing = Timing(wall, core_s, len(every), settings.steps, ran_on, "CPU" if cpu else "wall", tuple(loads), versions)
-    lost = lost_runs(rows, figure.keys) + lost_runs(fresh_rows, figure.keys)
+    judged = figure.distinct_runs(rows), figure.distinct_runs(fresh_rows)
+    lost = lost_runs(judged[0], figure.keys) + lost_runs(judged[1], figure.keys)
     extra = {p: c.replicas for p, c in choice.items() if c.replicas > settings.replicas}
     fresh_extra = {p: c.replicas for p, c in data.fresh.items() if c.replicas > settings.fresh}
-    return section(figure, mode, found, timing, seed, len(held_out), lost, extra, fresh_extra)
+    return section(figure, mode, found, timing, seed, len(held_out), (lost, sum(map(len, judged))), extra, fresh_extra)
 
 
 def extra_root(directory: Path, settings: Settings, fresh: bool = False) -> tuple[Path, int, int]:

@@ -93,15 +93,21 @@ class Figure(Generic[P, F]):
         """The configuration overrides of one point."""
         return dict(zip(self.keys, point, strict=True))
 
-    def table(self, rows: Iterable[Mapping]) -> dict[P, Cell]:
-        """The sweep's rows grouped by point (replicas in replica order), in first-seen order. A replica met twice
-        (the same run, in two sweeps of the figure) counts once."""
+    def distinct_runs(self, rows: Iterable[Mapping]) -> list[Mapping]:
+        """The rows with a replica met twice (the same run, in two sweeps of the figure) kept once: grouped by point
+        in first-seen order, replicas in replica order."""
         groups: dict[P, dict[int, Mapping]] = {}
         for row in rows:
             groups.setdefault(self.point(*(row[k] for k in self.keys)), {})[row["replica"]] = row
+        return [replicas[r] for replicas in groups.values() for r in sorted(replicas)]
+
+    def table(self, rows: Iterable[Mapping]) -> dict[P, Cell]:
+        """The sweep's distinct runs grouped by point (replicas in replica order), in first-seen order."""
+        groups: dict[P, list[Mapping]] = {}
+        for row in self.distinct_runs(rows):
+            groups.setdefault(self.point(*(row[k] for k in self.keys)), []).append(row)
         cells = {}
-        for point, replicas in groups.items():
-            members = [replicas[r] for r in sorted(replicas)]
+        for point, members in groups.items():
             xi, theta = estimate([r["xi"] for r in members]), estimate([r["theta"] for r in members])
             cells[point] = Cell(xi, theta, len(members))
         return cells

@@ -89,11 +89,12 @@ def section(
     timing: Timing,
     seed: int,
     held_out: int,
-    lost: Sequence[LostRun],
+    lost: tuple[Sequence[LostRun], int],
     extra: Mapping[tuple, int] | None = None,
     fresh_extra: Mapping[tuple, int] | None = None,
 ) -> str:
-    """The figure's section of the report; `extra` maps the grid points given more replicas (--at) to their count,
+    """The figure's section of the report; `lost` holds the lost runs and the number of distinct runs they are
+    among; `extra` maps the grid points given more replicas (--at) to their count,
     `fresh_extra` the held-out cells given more fresh ones (--at-fresh)."""
     settings = figure.settings(mode == "quick")
     pictures = figures_name(mode)
@@ -130,7 +131,7 @@ def section(
         "|---|---|---|",
         *(f"| {c.text} | **{c.verdict}** | {c.numbers} |" for c in found.claims),
         "",
-        lost_text(figure, lost, timing.runs),
+        lost_text(figure, *lost),
         "",
         f"Measured: {timing.wall_s:.0f} s wall (summed over the invocations that ran to their end; one stopped "
         f"midway records none) on {timing.workers} worker{'s' if timing.workers != 1 else ''}, "
