@@ -343,3 +343,13 @@ def test_sea_k_asks_whether_k_star_moves_with_range_and_noise() -> None:
 
     found = sea_k.check(synthetic(sea_k.FIGURE, means))
     assert verdicts(found) == [N, N, S, S]  # range: moves (both swarms); noise: stays (both swarms)
+
+
+def test_sea_k_places_k_star_finer_than_its_margin_where_the_pose_noise_moves_it() -> None:
+    def means(p):  # the peak moves by 1 from the ideal sea to sigma_p = 1: 15, 15, 16
+        peak = 20 if p.radio_range == 3.0 else 15 + (p.pose_sigma == 1.0)
+        return 0.5 - 0.01 * (p.k - peak) ** 2, 0.3
+
+    found = sea_k.check(synthetic(sea_k.FIGURE, means, se=0.0005))
+    assert verdicts(found)[2:] == [S, S]  # k* 15, 15, 16; on a grid stepping 14 -> 17 it would be 14, 14, 17
+    assert "k*: ideal: 15, σ_p=0.5: 15, σ_p=1: 16" in found.claims[2].numbers

@@ -18,6 +18,10 @@ SWARMS = [0, 15]
 SEAS = [(None, 0.0), (6.0, 0.0), (3.0, 0.0), (None, 0.5), (None, 1.0)]  # (radio range, pose sigma)
 K = [2, 4, 6, 8, 10, 12, 14, 17, 20, 25, 30]
 MARGIN = 2  # k* this close counts as the same
+# Between 12 and 17 a step of 3 is coarser than the margin: two curves peaking near 15.5, with 14 and 17 equal within
+# noise, would have k* 14 or 17 at random however many replicas they had. The unlimited-range curves (whose k* the
+# pose-noise claims compare) have these too; appended after K, so that earlier rows keep their points.
+K_FINE = [13, 15, 16]
 
 
 class Point(NamedTuple):
@@ -33,7 +37,9 @@ class Curve(NamedTuple):
     pose_sigma: float
 
 
-GRID = tuple(Point(f, r, s, k) for f in SWARMS for r, s in SEAS for k in K)
+GRID = tuple(Point(f, r, s, k) for f in SWARMS for r, s in SEAS for k in K) + tuple(
+    Point(f, r, s, k) for f in SWARMS for r, s in SEAS if r is None for k in K_FINE
+)
 
 
 def curve(point: Point) -> Curve:
