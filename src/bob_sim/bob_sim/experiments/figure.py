@@ -93,21 +93,22 @@ class Figure(Generic[P, F]):
         """The configuration overrides of one point."""
         return dict(zip(self.keys, point, strict=True))
 
-    def distinct_runs(self, rows: Iterable[Mapping]) -> list[Mapping]:
-        """The rows with a replica met twice (the same run, in two sweeps of the figure) kept once: grouped by point
-        in first-seen order, replicas in replica order."""
+    def _runs_by_point(self, rows: Iterable[Mapping]) -> dict[P, list[Mapping]]:
+        """The rows grouped by point in first-seen order, replicas in replica order; a replica met twice (the same
+        run, in two sweeps of the figure) is kept once."""
         groups: dict[P, dict[int, Mapping]] = {}
         for row in rows:
             groups.setdefault(self.point(*(row[k] for k in self.keys)), {})[row["replica"]] = row
-        return [replicas[r] for replicas in groups.values() for r in sorted(replicas)]
+        return {point: [replicas[r] for r in sorted(replicas)] for point, replicas in groups.items()}
+
+    def distinct_runs(self, rows: Iterable[Mapping]) -> list[Mapping]:
+        """The rows with a replica met twice kept once, in the order of `_runs_by_point`."""
+        return [row for members in self._runs_by_point(rows).values() for row in members]
 
     def table(self, rows: Iterable[Mapping]) -> dict[P, Cell]:
         """The sweep's distinct runs grouped by point (replicas in replica order), in first-seen order."""
-        groups: dict[P, list[Mapping]] = {}
-        for row in self.distinct_runs(rows):
-            groups.setdefault(self.point(*(row[k] for k in self.keys)), []).append(row)
         cells = {}
-        for point, members in groups.items():
+        for point, members in self._runs_by_point(rows).items():
             xi, theta = estimate([r["xi"] for r in members]), estimate([r["theta"] for r in members])
             cells[point] = Cell(xi, theta, len(members))
         return cells
