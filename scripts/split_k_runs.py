@@ -20,7 +20,7 @@ import numpy as np
 
 from bob_sim.commands.scenario_args import SHORTCUTS, overrides_from
 from bob_sim.experiments.figures.split_k import FIGURE, NAMED
-from bob_sim.experiments.statistics import DRAWS, Estimate, estimate, generator
+from bob_sim.experiments.statistics import BOOTSTRAP_SEED, DRAWS, Estimate, estimate
 from bob_sim.experiments.sweep import ROWS_JSONL, run_sweep
 
 FIRST_REPLICA = 2000  # the grid uses 0.., the figure's fresh replicas 1000..: these keys are new
@@ -66,7 +66,7 @@ def borrowed(setting: str, cell: tuple[int, int]) -> bool:
 
 def bootstrap_best(values: dict[tuple[int, int], np.ndarray]) -> dict[tuple[int, int], float]:
     """How often each cell has the highest mean when every cell's replicas are resampled with replacement."""
-    rng = generator()
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
     cells = list(values)
     means = np.stack([rng.choice(values[c], (DRAWS, values[c].size)).mean(axis=1) for c in cells])
     wins = np.bincount(means.argmax(axis=0), minlength=len(cells))
@@ -75,7 +75,7 @@ def bootstrap_best(values: dict[tuple[int, int], np.ndarray]) -> dict[tuple[int,
 
 def bootstrap_interval(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     """A 95% percentile interval of mean(a) - mean(b), resampling the replicas of each."""
-    rng = generator()
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
     diff = rng.choice(a, (DRAWS, a.size)).mean(axis=1) - rng.choice(b, (DRAWS, b.size)).mean(axis=1)
     low, high = np.quantile(diff, [0.025, 0.975])
     return float(low), float(high)

@@ -12,9 +12,9 @@ from bob_sim.experiments.statistics import (
     crossing,
     crossings,
     estimate,
-    generator,
     interpolate,
     peak,
+    redraw,
     t_quantile,
 )
 
@@ -68,14 +68,27 @@ def test_peak_locates_the_maximum_and_reads_a_companion_there_with_the_locations
     xs = list(range(1, 21))
     theta = [Estimate(x / 20, 0.001, 2.0) for x in xs]  # rises steeply with x
     sharp = [Estimate(1 - (x - 8) ** 2 / 50, 0.001, 2.0) for x in xs]
-    where, there = peak(xs, sharp, generator(), theta)
+    where, there = peak(xs, sharp, "sharp", theta)
     assert where.value == 8 and where.interval() == (8, 8)
     assert there.value == 0.4 and there.interval()[1] - there.interval()[0] < 0.02  # Theta's own spread only
     flat = [Estimate(0.5, 0.05, 2.0) for _ in xs]
-    where, there = peak(xs, flat, generator(), theta)
+    where, there = peak(xs, flat, "flat", theta)
     assert where.interval()[0] <= 3 and where.interval()[1] >= 18  # every x could be the peak ...
     assert there.interval()[0] <= 0.15 and there.interval()[1] >= 0.9  # ... so Theta there is just as uncertain
-    assert peak(xs, sharp, generator())[1].value == 1.0  # without a companion: the curve's own value
+    assert peak(xs, sharp, "sharp")[1].value == 1.0  # without a companion: the curve's own value
+
+
+def test_a_points_redraws_depend_on_its_own_estimate_and_key_alone() -> None:
+    curve = [Estimate(0.5, 0.01, 9.0), Estimate(0.6, 0.02, 9.0), Estimate(0.4, 0.01, 9.0)]
+    keys = ["k=1", "k=2", "k=3"]
+    drawn = redraw(curve, keys, count=500)
+    more = redraw([curve[0], Estimate(0.61, 0.005, 639.0), curve[2]], keys, count=500)  # more replicas at k = 2
+    assert np.array_equal(drawn[:, [0, 2]], more[:, [0, 2]]) and not np.array_equal(drawn[:, 1], more[:, 1])
+    assert np.array_equal(redraw(curve[2:], keys[2:], count=500)[:, 0], drawn[:, 2])  # nor on the other points
+    assert not np.array_equal(redraw(curve, ["a", "b", "c"], count=500), drawn)  # another key, another stream
+    assert abs(np.corrcoef(drawn[:, 0], drawn[:, 2])[0, 1]) < 0.2  # equal estimates, independent redraws
+    with pytest.raises(ValueError):
+        redraw(curve, ["k=1", "k=1", "k=3"])
 
 
 def test_crossings_interpolate_in_log_x_and_mark_the_grid_ends() -> None:
@@ -84,7 +97,7 @@ def test_crossings_interpolate_in_log_x_and_mark_the_grid_ends() -> None:
     found = crossings(xs, ys, 0.5)
     assert found[0] == pytest.approx(math.sqrt(1000)) and found[1] == 0.0 and found[2] == math.inf
     assert found[3] == pytest.approx(10.0)
-    curve = crossing([100.0, 1.0, 10.0], [Estimate(y, 0.01, 2.0) for y in (1.0, 0.0, 0.0)], 0.5, generator())
+    curve = crossing([100.0, 1.0, 10.0], [Estimate(y, 0.01, 2.0) for y in (1.0, 0.0, 0.0)], 0.5, "curve")
     assert curve.value == pytest.approx(math.sqrt(1000))  # unsorted input
     low, high = curve.interval()
     assert 10 < low < curve.value < high < 100

@@ -95,7 +95,7 @@ def test_split_k_holds_out_the_named_cells_and_the_best_of_each_kind() -> None:
     means[split_k.Point(2, 24)] = (0.5, 0.3)
     means[split_k.Point(18, 18)] = (0.45, 0.3)
     means[split_k.Point(24, 2)] = (0.4, 0.3)
-    held = split_k.held_out({p: cell(*m, 0.001) for p, m in means.items()})
+    held = split_k.FIGURE.held({p: cell(*m, 0.001) for p, m in means.items()})
     named = [split_k.Point(*n) for n in split_k.NAMED]
     commons = [split_k.Point(k, k) for k in split_k.QUICK_K]
     best = {split_k.Point(2, 24), split_k.Point(18, 18), split_k.Point(24, 2)}  # of each kind
@@ -332,7 +332,8 @@ def test_adaptive_holds_out_the_preset_k_once_where_it_is_the_best_fixed_k() -> 
         return (0.45 if p.adapt != "none" else 0.5 - 0.002 * (p.k - adaptive.PRESET_K) ** 2), 0.3
 
     data = synthetic(adaptive.FIGURE, means)
-    assert len(data.fresh) == len(adaptive.FIGURE.held_out(data.choice)) == 3 * len(adaptive.SUITE)
+    assert len(data.fresh) == len(adaptive.FIGURE.held(data.choice)) == 3 * len(adaptive.SUITE)
+    assert len(adaptive.FIGURE.held_out(data.choice)) == 4 * len(adaptive.SUITE)  # the preset's k named twice
     assert verdicts(adaptive.check(data)) == [N] * 12  # 0.9 of the best fixed k, and below k = 14
 
 

@@ -131,7 +131,7 @@ def chosen_points(args: argparse.Namespace, chosen: list[Figure], out: Path) -> 
     replicas = check_int("--at-replicas", args.at_replicas, least + 1)
     if args.at_fresh:
         grid_rows, _ = stored_rows(out / figure.name)
-        candidates = figure.held_out(figure.table(grid_rows)) if grid_rows else []
+        candidates = figure.held(figure.table(grid_rows)) if grid_rows else []
         what = f"of the {len(candidates)} cells that the rows in {out / figure.name} hold out"
     else:
         candidates, what = list(settings.grid), f"point of {figure.name}"
@@ -272,7 +272,7 @@ def reproduce(
     for where, cells, replicas, first in more_sweeps(figure, grid_more, *extra_root(directory, settings), resume):
         rows += sweep(f"{figure.name} more", cells, replicas, where, first)
     choice = figure.table(rows)
-    held_out = list(figure.held_out(choice))
+    held_out = list(figure.held(choice))
     fresh_grid, _ = grown(directory / FRESH, [figure.overrides(p) for p in held_out], resume)
     fresh_rows = (
         sweep(f"{figure.name} fresh", fresh_grid, settings.fresh, directory / FRESH, FRESH_FIRST) if held_out else []

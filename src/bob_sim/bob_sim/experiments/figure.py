@@ -89,6 +89,11 @@ class Figure(Generic[P, F]):
         """The same figure with `replicas` replicas of every grid point in both modes (bob-sim reproduce --replicas)."""
         return replace(self, full=replace(self.full, replicas=replicas), quick=replace(self.quick, replicas=replicas))
 
+    def held(self, cells: Mapping[P, Cell]) -> tuple[P, ...]:
+        """The cells `held_out` names, each once (a cell held out for two reasons is valued on one set of fresh
+        replicas)."""
+        return distinct(self.held_out(cells))
+
     def overrides(self, point: P) -> dict[str, object]:
         """The configuration overrides of one point."""
         return dict(zip(self.keys, point, strict=True))
@@ -125,13 +130,13 @@ class Figure(Generic[P, F]):
     def data(self, grid_rows: Iterable[Mapping], fresh_rows: Iterable[Mapping]) -> Data[P]:
         """The grid's cells, and the fresh replicas of the cells they hold out (fresh rows elsewhere are left out)."""
         choice = self.table(grid_rows)
-        return Data(choice, self.table(self.at(fresh_rows, self.held_out(choice))))
+        return Data(choice, self.table(self.at(fresh_rows, self.held(choice))))
 
     def runs(self, quick: bool) -> tuple[int, int]:
         """(grid runs, fresh runs) of a mode, counting one held-out cell per selection (none coinciding)."""
         settings = self.settings(quick)
         flat = Cell(Estimate(0.0, 0.0, 2.0), Estimate(0.0, 0.0, 2.0), settings.replicas)
-        held = self.held_out(dict.fromkeys(settings.grid, flat))
+        held = self.held(dict.fromkeys(settings.grid, flat))
         return len(settings.grid) * settings.replicas, len(held) * settings.fresh
 
 

@@ -4,8 +4,6 @@ from collections.abc import Callable, Hashable, Mapping
 from dataclasses import dataclass, field
 from typing import Generic, TypeVar
 
-import numpy as np
-
 from bob_sim.experiments.claims import NEGLIGIBLE, Comparison, Findings, fmt, fmt_location
 from bob_sim.experiments.figure import Cell, Data, along
 from bob_sim.experiments.statistics import Draws, peak
@@ -55,16 +53,16 @@ def optima(
     data: Data[P],
     curve: Callable[[P], C],
     x: str,
-    rng: np.random.Generator,
     where: Callable[[P], bool] = lambda _: True,
 ) -> dict[C, Optimum[P]]:
-    """The optimum of Xi along `x` on each curve (of the points `where` accepts), valued on fresh replicas."""
+    """The optimum of Xi along `x` on each curve (of the points `where` accepts), valued on fresh replicas; each
+    curve's bootstrap is keyed by the curve."""
     found = {}
     for key, point in best_per(data.choice, curve, where).items():
         xs, cells = along(data.choice, x, **_fixed(point, x))
         if point not in data.fresh:
             raise ValueError(f"the chosen optimum {point} has no fresh replicas")
-        location, balance = peak(xs, [c.xi for c in cells], rng, [c.theta for c in cells])
+        location, balance = peak(xs, [c.xi for c in cells], repr(key), [c.theta for c in cells])
         found[key] = Optimum(point, location, balance, data.choice[point], data.fresh[point])
     return found
 

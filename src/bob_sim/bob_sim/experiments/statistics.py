@@ -19,7 +19,7 @@ import numpy as np
 
 LEVEL = 0.95  # the confidence level of every interval unless a claim asks for more
 DRAWS = 20_000  # bootstrap redraws: enough for the tails of a Bonferroni level over a few dozen comparisons
-BOOTSTRAP_SEED = 20_230_711  # the bootstrap's own generator, so every verdict is reproducible
+BOOTSTRAP_SEED = 20_230_711  # the seed of the bootstrap's streams, so every verdict is reproducible
 
 
 class Uncertain(Protocol):
@@ -139,32 +139,33 @@ class Draws:
         return -self + other
 
 
-def generator() -> np.random.Generator:
-    """A fresh bootstrap generator: each figure's check draws the same numbers on the same data."""
-    return np.random.default_rng(BOOTSTRAP_SEED)
-
-
-def redraw(estimates: Sequence[Estimate], rng: np.random.Generator, count: int = DRAWS) -> np.ndarray:
-    """(count, len(estimates)) redraws of the means, each mean + SE * t(df), independently."""
+def redraw(estimates: Sequence[Estimate], keys: Sequence[str], count: int = DRAWS) -> np.ndarray:
+    """(count, len(estimates)) redraws of the means, each mean + SE * t(df), independently. Each estimate draws
+    from its own stream, seeded by its key (the point it stands for), so that its redraws depend on nothing
+    else: more replicas at one point move no other point's redraws (a shared stream's t draws would)."""
+    if len(keys) != len(estimates) or len(set(keys)) != len(keys):
+        raise ValueError("redraw needs one distinct key per estimate")
     means = np.array([e.value for e in estimates])
     spread = np.array([e.se for e in estimates])
-    dfs = np.array([e.df for e in estimates])
-    return means + spread * rng.standard_t(dfs, size=(count, len(estimates)))
+    streams = [np.random.default_rng([BOOTSTRAP_SEED, *key.encode()]) for key in keys]
+    t = [stream.standard_t(e.df, count) for stream, e in zip(streams, estimates, strict=True)]
+    return means + spread * np.stack(t, axis=1)
 
 
 def peak(
-    xs: Sequence[float], estimates: Sequence[Estimate], rng: np.random.Generator, along: Sequence[Estimate] = ()
+    xs: Sequence[float], estimates: Sequence[Estimate], name: str, along: Sequence[Estimate] = ()
 ) -> tuple[Draws, Draws]:
-    """Where a curve peaks (the x of its largest mean, the first on ties), and the value there of a companion curve
-    `along` (default: the curve itself), both with bootstrap redraws: each redraw of the curve has its own peak, and
-    the companion is read at that peak, so its interval carries the uncertainty of where the peak is."""
+    """Where the curve `name` peaks (the x of its largest mean, the first on ties), and the value there of a
+    companion curve `along` (default: the curve itself), both with bootstrap redraws: each redraw of the curve has
+    its own peak, and the companion is read at that peak, so its interval carries the uncertainty of where the
+    peak is."""
     if not xs or len(xs) != len(estimates) or (along and len(along) != len(xs)):
         raise ValueError("peak needs one estimate per x, at least one")
     along = along or estimates
     grid = np.asarray(xs, dtype=float)
     best = int(np.argmax([e.value for e in estimates]))
-    index = np.argmax(redraw(estimates, rng), axis=1)
-    there = redraw(along, rng)[np.arange(index.size), index]
+    index = np.argmax(redraw(estimates, _keys(name, xs)), axis=1)
+    there = redraw(along, _keys(f"{name} along", xs))[np.arange(index.size), index]
     return Draws(float(grid[best]), grid[index]), Draws(along[best].value, there)
 
 
@@ -185,13 +186,19 @@ def crossings(xs: Sequence[float], ys: np.ndarray, level: float) -> np.ndarray:
     return result
 
 
-def crossing(xs: Sequence[float], estimates: Sequence[Estimate], level: float, rng: np.random.Generator) -> Draws:
-    """Where a rising curve first reaches `level` (see `crossings`), with its bootstrap redraws."""
+def crossing(xs: Sequence[float], estimates: Sequence[Estimate], level: float, name: str) -> Draws:
+    """Where the rising curve `name` first reaches `level` (see `crossings`), with its bootstrap redraws (the same
+    redraws of the curve at every level)."""
     order = np.argsort(xs)
     grid = np.asarray(xs, dtype=float)[order]
     ordered = [estimates[i] for i in order]
     value = crossings(grid, np.array([e.value for e in ordered]), level)[0]
-    return Draws(float(value), crossings(grid, redraw(ordered, rng), level))
+    return Draws(float(value), crossings(grid, redraw(ordered, _keys(name, grid)), level))
+
+
+def _keys(name: str, xs: Sequence[float]) -> list[str]:
+    """The redraw keys of a curve's points: its name and each x."""
+    return [f"{name} x={float(x)!r}" for x in xs]
 
 
 def interpolate(xs: Sequence[float], estimates: Sequence[Estimate], at: float) -> Estimate:

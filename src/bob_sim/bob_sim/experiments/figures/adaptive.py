@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 from bob_sim.experiments import plots
 from bob_sim.experiments.claims import Comparison, Findings, claim, composition, fmt, table
-from bob_sim.experiments.figure import QUICK_STEPS, Cell, Data, Figure, Settings, distinct
+from bob_sim.experiments.figure import QUICK_STEPS, Cell, Data, Figure, Settings
 from bob_sim.experiments.optima import best_per
 from bob_sim.experiments.statistics import Estimate
 
@@ -113,9 +113,9 @@ def valued(c: Condition, best: Point) -> tuple[Point, ...]:
 
 
 def held_out(cells) -> list[Point]:
-    """The cells each condition values (once, where its best fixed k is the preset's)."""
+    """The cells each condition values (its best fixed k may be the preset's)."""
     best = best_per(cells, condition, fixed)
-    return list(distinct(p for c, b in best.items() for p in valued(c, b)))
+    return [p for c, b in best.items() for p in valued(c, b)]
 
 
 def name(c: Condition) -> str:

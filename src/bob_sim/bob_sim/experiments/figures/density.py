@@ -16,7 +16,7 @@ import numpy as np
 from bob_sim.experiments import plots
 from bob_sim.experiments.claims import SAME, Comparison, Findings, claim, composition, table, within
 from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Cell, Data, Figure, Settings, grid
-from bob_sim.experiments.statistics import Draws, crossing, generator, interpolate
+from bob_sim.experiments.statistics import Draws, crossing, interpolate
 
 SWARMS = [(50, 0), (40, 10), (30, 10)]  # (agents, of which fast); the first is the reference
 LOW_XI, SATURATED = 0.1, 0.99
@@ -58,13 +58,13 @@ class Result(Findings):
 
 
 def check(data: Data[Point]) -> Result:
-    rng = generator()
     swarms = sorted({Swarm(p.agents, p.fast) for p in data.choice}, reverse=True)
     result = Result()
     for swarm in swarms:
         densities, cells = curve(data, swarm)
         xi = [c.xi for c in cells]
-        result.boundaries[swarm] = (crossing(densities, xi, LOW_XI, rng), crossing(densities, xi, SATURATED, rng))
+        low, high = (crossing(densities, xi, level, repr(swarm)) for level in (LOW_XI, SATURATED))
+        result.boundaries[swarm] = (low, high)
     result.table = table(
         ["swarm", f"low-phase boundary (Ξ = {LOW_XI:g}) [95% CI]", f"saturation boundary (Ξ = {SATURATED:g}) [95% CI]"],
         ([composition(s.fast, s.agents), *(_density(b) for b in result.boundaries[s])] for s in swarms),

@@ -8,7 +8,6 @@ from bob_sim.experiments import optima, plots
 from bob_sim.experiments.claims import Comparison, claim, composition, fmt, rising, table
 from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, along, distinct, grid
 from bob_sim.experiments.figures.k_sweep import FULL_K, QUICK_K
-from bob_sim.experiments.statistics import generator
 
 LINE_K = 12  # the k of the Xi, Theta vs fast-agents line
 COMPOSITIONS = [0, 15, 30, 45]  # fast agents of 50 in the Xi(k) curves
@@ -42,7 +41,7 @@ Result = optima.Optimised[int, Point]
 
 def check(data: Data[Point]) -> Result:
     curves = compositions(data.choice)
-    best = optima.optima(data, curve, "k", generator(), lambda p: p.fast in curves)
+    best = optima.optima(data, curve, "k", lambda p: p.fast in curves)
     best = dict(sorted(best.items()))
     result = Result(best=best)
     fasts, line = along(data.choice, "fast", k=LINE_K)

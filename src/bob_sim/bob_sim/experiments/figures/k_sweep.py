@@ -16,8 +16,7 @@ from bob_sim.experiments.claims import (
     table,
     within,
 )
-from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, along, distinct, grid
-from bob_sim.experiments.statistics import generator
+from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, along, grid
 
 # Full mode: every k up to 16, where the optima lie, then coarser up to N - 1 = 49 (26 values, not 49:
 # the full run's cost on one machine); quick mode coarser still.
@@ -48,15 +47,14 @@ def name(c: Curve) -> str:
 
 def held_out(cells) -> list[Point]:
     """k* of every curve, and its best interior k (the same unless k* is an end of the grid)."""
-    return list(distinct([*optima.best_per(cells, curve).values(), *optima.interior_points(cells, curve, "k")]))
+    return [*optima.best_per(cells, curve).values(), *optima.interior_points(cells, curve, "k")]
 
 
 Result = optima.Optimised[Curve, Point]
 
 
 def check(data: Data[Point]) -> Result:
-    rng = generator()
-    best = optima.optima(data, curve, "k", rng)
+    best = optima.optima(data, curve, "k")
     result = Result(best=best)
     result.table = table(
         ["swarm", "J", *optima.HEADER],

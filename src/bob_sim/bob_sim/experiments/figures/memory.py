@@ -7,7 +7,6 @@ from typing import NamedTuple
 from bob_sim.experiments import optima, plots
 from bob_sim.experiments.claims import NEGLIGIBLE, Comparison, claim, composition, fmt, rising, table
 from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, along, grid
-from bob_sim.experiments.statistics import generator
 
 SWARMS = [0, 15]  # fast agents of 50
 # Full mode: every t_mem up to 20, where the gain and the optimum lie, then every third (31 values).
@@ -29,7 +28,7 @@ Result = optima.Optimised[int, Point]
 
 
 def check(data: Data[Point]) -> Result:
-    best = optima.optima(data, curve, "t_mem", generator())
+    best = optima.optima(data, curve, "t_mem")
     result = Result(best=best)
     fails, helps, degrades, rises, rows = [], [], [], [], []
     for fast, opt in best.items():

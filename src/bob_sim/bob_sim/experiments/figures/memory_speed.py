@@ -11,7 +11,6 @@ from bob_sim.experiments import optima
 from bob_sim.experiments.claims import alike, claim, table
 from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, grid
 from bob_sim.experiments.figures.memory import FULL_MEMORY, plot_curves
-from bob_sim.experiments.statistics import generator
 
 SPEEDS = [0.1, 0.15, 0.2, 0.26]  # homogeneous v_max (units per step)
 QUICK_MEMORY = [0, 1, 2, 5, 10, 20, 30, 50]
@@ -35,7 +34,7 @@ def label(speed: float) -> str:
 
 
 def check(data: Data[Point]) -> Result:
-    best = optima.optima(data, curve, "t_mem", generator())
+    best = optima.optima(data, curve, "t_mem")
     result = Result(best=best)
     result.table = table(["v_max", *optima.HEADER], ([v, *optima.row(o)] for v, o in best.items()))
     result.claims.append(

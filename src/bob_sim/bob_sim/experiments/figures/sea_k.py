@@ -12,7 +12,6 @@ from bob_sim.experiments import optima, plots
 from bob_sim.experiments.claims import alike, claim, composition, table
 from bob_sim.experiments.figure import QUICK_STEPS, Data, Figure, Settings, along
 from bob_sim.experiments.figures.sea import SEA_STEPS
-from bob_sim.experiments.statistics import generator
 
 SWARMS = [0, 15]
 SEAS = [(None, 0.0), (6.0, 0.0), (3.0, 0.0), (None, 0.5), (None, 1.0)]  # (radio range, pose sigma)
@@ -57,7 +56,7 @@ Result = optima.Optimised[Curve, Point]
 
 
 def check(data: Data[Point]) -> Result:
-    best = optima.optima(data, curve, "k", generator())
+    best = optima.optima(data, curve, "k")
     result = Result(best=best)
     result.table = table(["swarm", "sea", *optima.HEADER], ([composition(c.fast), name(c).split(", ")[1],
                          *optima.row(o)] for c, o in best.items()))  # fmt: skip

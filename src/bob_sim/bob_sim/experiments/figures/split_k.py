@@ -16,7 +16,7 @@ import numpy as np
 
 from bob_sim.experiments import optima, plots
 from bob_sim.experiments.claims import NEGLIGIBLE, Claim, Comparison, Findings, claim, decide, fmt, table, tally
-from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, distinct, grid
+from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, grid
 from bob_sim.experiments.statistics import Estimate
 
 FULL_K = list(range(2, 25, 2))
@@ -47,7 +47,7 @@ def held_out(cells) -> list[Point]:
     """The best cell of each kind, the named cells the grid has, and every common-k cell (so that "beats the best
     common k" is judged on fresh replicas throughout)."""
     named = [Point(*n) for n in NAMED if Point(*n) in cells]
-    return list(distinct([*chosen(cells).values(), *named, *(p for p in cells if kind(p) == COMMON)]))
+    return [*chosen(cells).values(), *named, *(p for p in cells if kind(p) == COMMON)]
 
 
 @dataclass

@@ -13,7 +13,6 @@ from bob_sim.experiments import optima, plots
 from bob_sim.experiments.claims import SAME, Comparison, alike, claim, fmt, table
 from bob_sim.experiments.figure import PAPER_STEPS, QUICK_STEPS, Data, Figure, Settings, along, grid
 from bob_sim.experiments.figures.k_sweep import FULL_K, QUICK_K, TARGETS
-from bob_sim.experiments.statistics import generator
 
 FAST = 15
 SHADES = ("Blues", "Oranges", "Greens", "Reds", "Purples")
@@ -32,7 +31,7 @@ Result = optima.Optimised[int, Point]
 
 
 def check(data: Data[Point]) -> Result:
-    best = optima.optima(data, curve, "k", generator())
+    best = optima.optima(data, curve, "k")
     result = Result(best=best)
     result.table = table(["J", *optima.HEADER], ([j, *optima.row(o)] for j, o in best.items()))
     counts = sorted(best)
