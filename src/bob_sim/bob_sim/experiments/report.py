@@ -220,6 +220,8 @@ METHODS = f"""### How the verdicts are reached
   combination of points has Welch-Satterthwaite degrees of freedom. Where an optimum or a phase boundary lies,
   and Theta at the optimum (which moves with it), get percentile intervals from a parametric bootstrap over
   replicas: {DRAWS:,} redraws of every point's mean as mean + SE * t(n - 1), each redraw with its own optimum.
+  Each point draws from its own random stream, keyed by its curve and x, so more replicas at one point leave
+  every other point's redraws as they were.
   (Resampling 3 replicas with replacement would make a {LEVEL:.0%} interval the range of the three values, which
   holds the mean only 75% of the time.)
 - **Choosing and valuing.** Every optimum (k*, the best t_mem, the best split-k cells) is chosen on the grid's
