@@ -87,8 +87,11 @@ def assert_equal_step_by_step(scenario, steps: int) -> int:
     return tracking
 
 
-def test_every_replica_equals_its_reference_world() -> None:
-    scenario = load_scenario("evasive", {"agents": 12, "fast": 3, "k": 4, "arena": 8.0, "steps": 150, "seed": 9})
+@pytest.mark.parametrize("sea", [{}, {"sensing.pose_sigma": 0.3}, {"radio.range": 3.0}])
+def test_every_replica_equals_its_reference_world(sea: dict) -> None:
+    """In each of the batch engine's three steps: the ideal one, sensors alone, the beacon tables."""
+    base = {"agents": 12, "fast": 3, "k": 4, "arena": 8.0, "steps": 150, "seed": 9}
+    scenario = load_scenario("evasive", {**base, **sea})
     batch = BatchSimulation(scenario, replicas=3)
     batch.advance(150)
     for replica in range(3):
@@ -157,6 +160,12 @@ SEA = {
         {"agents": 20, "k": 6, "arena": 8.0, "targets.count": 3, "sensing.pose_sigma": 0.4, "sensing.p_detect": 0.6,
          "sensing.detect_sigma": 0.2, "speed_rule": "normalise"},
     ),
+    "noisy pose alone, mixed fleet, the paper's speed cap": (
+        "evasive", {"agents": 20, "fast": 5, "k": 6, "arena": 8.0, "sensing.pose_sigma": 0.5}
+    ),
+    "missed detections alone, k_repulsion (beacon tables)": (
+        "evasive", {"agents": 16, "k": 5, "arena": 7.0, "sensing.p_detect": 0.5, "agent.k_repulsion": 9}
+    ),
     "adaptive k, J=3, targets counted in sight": (
         "evasive", {"agents": 24, "k": 6, "arena": 6.0, "targets.count": 3, "agent.adapt": "engagement"}
     ),
@@ -184,6 +193,29 @@ SEA = {
          "sensing.pose_sigma": 0.2, "sensing.p_detect": 0.8, "sensing.detect_sigma": 0.1, "agent.adapt": "engagement"},
     ),
 }  # fmt: skip
+
+
+def test_sensors_alone_take_the_ideal_neighbour_search_and_every_other_sea_the_beacon_tables() -> None:
+    """Which compiled step each SEA case runs, so that the comparisons below cover both."""
+    sensed = {name for name, (preset, overrides) in SEA.items()
+              if BatchSimulation(load_scenario(preset, overrides), replicas=1).sensors_only}  # fmt: skip
+    assert sensed == {
+        "noisy pose, missed and noisy detections, J=3",
+        "noisy pose alone, mixed fleet, the paper's speed cap",
+    }
+
+
+def test_the_sensors_alone_step_like_the_beacon_tables_at_the_fleet_size_of_the_experiments() -> None:
+    overrides = {"agent.t_mem": 20, "sensing.pose_sigma": 0.5, "sensing.p_detect": 0.7, "seed": 4}
+    scenario = load_scenario("evasive", overrides)  # 50 buoys, k = 14
+    sensed, tables = (BatchSimulation(scenario, replicas=2, beacon_tables=b) for b in (False, True))
+    assert sensed.sensors_only and not tables.sensors_only
+    for sim in (sensed, tables):
+        sim.advance(300)
+    for replica in range(2):
+        assert sensed.agent_states(replica) == tables.agent_states(replica)
+        assert sensed.target_states(replica) == tables.target_states(replica)
+    assert sensed.win_tracking.sum() == tables.win_tracking.sum() > 0
 
 
 @pytest.mark.parametrize("name", list(SEA))

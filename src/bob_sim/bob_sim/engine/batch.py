@@ -80,8 +80,12 @@ def kernel_params(scenario: Scenario) -> np.ndarray:
 class BatchSimulation:
     """All replicas of one scenario, advanced together; metrics kept as windowed counts."""
 
-    def __init__(self, scenario: Scenario, replicas: int | None = None, first_replica: int = 0) -> None:
-        """Replicas first_replica .. first_replica + replicas - 1 of the scenario (default: all of run.replicas)."""
+    def __init__(
+        self, scenario: Scenario, replicas: int | None = None, first_replica: int = 0, beacon_tables: bool = False
+    ) -> None:
+        """Replicas first_replica .. first_replica + replicas - 1 of the scenario (default: all of run.replicas);
+        `beacon_tables` steps a sea of the sensors alone through the general step (the same numbers, slower:
+        for comparisons)."""
         self.scenario = scenario
         self.replicas = scenario.run.replicas if replicas is None else replicas
         n, j, arena = scenario.agents, scenario.target_count, scenario.world.arena
@@ -110,7 +114,10 @@ class BatchSimulation:
                 self.targets[r, m] = (o.x, o.y, o.heading, o.vx, o.vy, o.wx, o.wy, o.timer, o.encounters, 0)
         # At sea (MODEL.md section 9) or with an adaptive k: the held beacons and those in flight (engine.sea).
         self.at_sea = not scenario.radio.ideal or scenario.sensing != SensingParams() or scenario.agent.adapt != "none"
-        if self.at_sea:
+        # At sea through the sensors alone, every buoy hears all: the ideal step's neighbour search (sea.step_sensed).
+        plain_radio = scenario.radio.ideal and scenario.agent.adapt == "none" and scenario.agent.k_repulsion == 0
+        self.sensors_only = self.at_sea and plain_radio and not beacon_tables
+        if self.at_sea and not self.sensors_only:
             self.held = np.zeros((self.replicas, sea.FIELDS, n, n))
             self.flight = np.zeros((self.replicas, scenario.radio.delay + 1, sea.FIELDS, n, n))
             self.held[:, sea.STEP] = self.flight[:, :, sea.STEP] = sea.NONE
@@ -131,7 +138,12 @@ class BatchSimulation:
     def advance(self, steps: int) -> None:
         """Run `steps` more steps of every replica."""
         self._ensure_windows(self.t + steps)
-        if self.at_sea:
+        if self.sensors_only:
+            sea.advance_sensed(
+                self.agents, self.targets, self.neighbours, self.agent_k, self.agent_vmax, self.params, self.keys,
+                self.t, steps, self.window, self.win_covered, self.win_tracking,
+            )  # fmt: skip
+        elif self.at_sea:
             sea.advance(
                 self.agents, self.targets, self.agent_k, self.agent_vmax, self.params, self.keys, self.held,
                 self.flight, self.t, steps, self.window, self.win_covered, self.win_tracking,

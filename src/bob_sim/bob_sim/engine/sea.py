@@ -17,7 +17,7 @@ from numba import prange
 
 from bob_interfaces import randomness
 from bob_sim.engine.compiled import compiled
-from bob_sim.engine.jit_random import AGENT_NOISE, LINK, stream_at, stream_id, uniform, uniform_at
+from bob_sim.engine.jit_random import AGENT_NOISE, LINK, stream_at, stream_id, uniform_at
 from bob_sim.engine.kernels import (
     NO_SIGHTING,
     attraction_velocity,
@@ -25,11 +25,15 @@ from bob_sim.engine.kernels import (
     insert,
     listed_k,
     move,
+    nearest_neighbours,
     repulsion_k,
     repulsion_velocity,
     share,
+    snapshot_sighting,
+    squared_distance,
     step_targets,
 )
+from bob_sim.engine.kernels import make_work as ideal_work
 
 normal_pair = compiled()(randomness.normal_pair)
 
@@ -42,11 +46,12 @@ BOUND_MARGIN = 2.0  # the next step's guess of an agent's k-th squared distance:
 
 
 @compiled(inline="always")
-def noisy(x, y, sigma, key, stream, t, draw):
-    """(x, y) plus N(0, sigma^2) noise per axis from draws `draw` and `draw + 1`; the same point at sigma 0."""
+def noisy(x, y, sigma, start, draw):
+    """(x, y) plus N(0, sigma^2) noise per axis from draws `draw` and `draw + 1` of the stream and step that
+    `start` (jit_random.stream_at) stands for; the same point at sigma 0."""
     if sigma == 0.0:
         return x, y
-    nx, ny = normal_pair(uniform(key, stream, t, draw), uniform(key, stream, t, draw + 1))
+    nx, ny = normal_pair(uniform_at(start, draw), uniform_at(start, draw + 1))
     return x + sigma * nx, y + sigma * ny
 
 
@@ -60,8 +65,8 @@ def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
         a = agents[i]
         recorded[i] = a.tracking
         tracking += a.tracking
-        stream = stream_id(AGENT_NOISE, i)
-        a.x, a.y = noisy(true_x[i], true_y[i], p.pose_sigma, key, stream, t, 0)
+        start = stream_at(key, stream_id(AGENT_NOISE, i), t)  # once: it serves all of the agent's draws
+        a.x, a.y = noisy(true_x[i], true_y[i], p.pose_sigma, start, 0)
         best = -1
         best_d2 = best_x = best_y = 0.0
         for m in range(targets.shape[0]):
@@ -69,9 +74,9 @@ def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
             dy = true_y[i] - targets[m].y
             if dx * dx + dy * dy > rho2:
                 continue
-            if p.p_detect < 1.0 and uniform(key, stream, t, 2 + 3 * m) >= p.p_detect:
+            if p.p_detect < 1.0 and uniform_at(start, 2 + 3 * m) >= p.p_detect:
                 continue
-            sx, sy = noisy(targets[m].x, targets[m].y, p.detect_sigma, key, stream, t, 3 + 3 * m)
+            sx, sy = noisy(targets[m].x, targets[m].y, p.detect_sigma, start, 3 + 3 * m)
             ex = sx - a.x
             ey = sy - a.y
             d2 = ex * ex + ey * ey
@@ -317,6 +322,57 @@ def step_replica(agents, targets, agent_k, agent_vmax, p, key, t, held, flight, 
                 work,
             )
     return covered, tracking
+
+
+@compiled(_nrt=False)
+def step_sensed(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work, true_x, true_y, recorded):
+    """One step of one replica whose sea is ideal but for its sensors (pose noise, missed or noisy detections),
+    with neither an adaptive k nor agent.k_repulsion; returns (#targets covered, #agents tracking as recorded).
+
+    Every buoy then hears every other's beacon of the step and nothing else, so its K_i is the ideal step's
+    (bob_sim.engine.kernels.step_replica, `nbr` kept from step to step) on the perceived positions: the
+    same numbers as step_replica above, without the beacon tables."""
+    snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed = work[:8]
+    for j in range(agents.shape[0]):
+        true_x[j] = agents[j].x
+        true_y[j] = agents[j].y
+    covered = step_targets(targets, true_x, true_y, p, key, t, work[8], work[9], work[10], work[11])
+    tracking = perceive(agents, targets, true_x, true_y, recorded, p, key, t)
+    for j in range(agents.shape[0]):
+        snap_x[j] = agents[j].x
+        snap_y[j] = agents[j].y
+        snapshot_sighting(j, agents[j], snap_st, snap_sx, snap_sy)
+    for i in range(agents.shape[0]):
+        for j in range(agents.shape[0]):
+            dist2[i, j] = squared_distance(snap_x, snap_y, i, j)
+    for i in range(agents.shape[0]):
+        a = agents[i]
+        k = agent_k[i]
+        row = nbr[i]
+        nearest_neighbours(i, dist2[i], k, row, nbr_d2, listed)
+        share(a, row, k, snap_st, snap_sx, snap_sy)
+        ax, ay = attraction_velocity(i, a, p, key, t)
+        radius, rx, ry = repulsion_velocity(a, k, row, nbr_d2, k, snap_x, snap_y, p)
+        a.x, a.y = true_x[i], true_y[i]  # the world moves the true position
+        move(a, ax + rx, ay + ry, radius, agent_vmax[i], p)
+    return covered, tracking
+
+
+@compiled(parallel=True)
+def advance_sensed(agents, targets, nbr, agent_k, agent_vmax, params, keys, t0, steps, window, covered, tracked):
+    """Run steps t0+1 .. t0+steps of every replica by `step_sensed`, adding counts into the window series."""
+    for r in prange(agents.shape[0]):
+        p = params[0]
+        n = agents.shape[1]
+        work = ideal_work(n, targets.shape[1], nbr.shape[2])
+        true_x, true_y, recorded = np.empty(n), np.empty(n), np.zeros(n, np.bool_)
+        for s in range(steps):
+            t = t0 + 1 + s
+            c, k = step_sensed(agents[r], targets[r], nbr[r], agent_k, agent_vmax, p, keys[r], t, work, true_x,
+                               true_y, recorded)  # fmt: skip
+            w = (t - 1) // window
+            covered[r, w] += c
+            tracked[r, w] += k
 
 
 @compiled()
