@@ -5,7 +5,7 @@ import sys
 from collections.abc import Sequence
 
 from bob_interfaces.validation import ParameterError
-from bob_sim.commands import draw, export, reproduce, view
+from bob_sim.commands import confirm, draw, export, reproduce, view
 from bob_sim.commands import run as run_command
 from bob_sim.commands import sweep as sweep_command
 from bob_sim.commands.scenario_args import one_line_errors
@@ -19,6 +19,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     draw.add_parser(commands)
     sweep_command.add_parser(commands)
     reproduce.add_parser(commands)
+    confirm.add_parser(commands)
     view.add_parser(commands)
     export.add_parser(commands)
     args = parser.parse_args(argv)
