@@ -18,7 +18,7 @@ shared_dir() {
   fi
 }
 cli_tools="$(shared_dir)/tools/ros2cli"
-packages=(interfaces/bob_interfaces src/bob_agent src/bob_target src/bob_metrics src/bob_sim)
+packages=(interfaces/bob_interfaces src/bob_agent src/bob_target src/bob_metrics src/bob_sim src/bob_buoy)
 python=${PYTHON:-python3}
 
 stamp_of() {

@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ["bob_interfaces", "bob_agent", "bob_target", "bob_metrics", "bob_sim", "bob_bringup"]
+PACKAGES = ["bob_interfaces", "bob_agent", "bob_target", "bob_metrics", "bob_sim", "bob_buoy", "bob_bringup"]
 VENV_BIN = Path(sys.executable).parent
 
 
