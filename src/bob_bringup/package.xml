@@ -12,6 +12,7 @@
   <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>bob_interfaces</exec_depend>
   <exec_depend>bob_agent</exec_depend>
+  <exec_depend>bob_buoy</exec_depend>
   <exec_depend>bob_target</exec_depend>
   <exec_depend>bob_metrics</exec_depend>
   <exec_depend>bob_sim</exec_depend>

@@ -44,7 +44,7 @@ def test_every_fleet_launch_argument_is_a_bob_fleet_option_and_its_default_is_ac
 
 
 def test_the_buoy_launch_declares_its_arguments() -> None:
-    assert declared(PACKAGE / "launch" / "buoy.launch.py") == {"namespace", "params_file", "fleet_size", "autostart"}
+    assert declared(PACKAGE / "launch" / "buoy.launch.py") == {"config", "namespace", "fleet_size", "autostart"}
 
 
 def test_fleet_rviz_shows_the_markers_topic_in_the_map_frame() -> None:

@@ -11,7 +11,9 @@ import math
 from dataclasses import dataclass
 
 from bob_buoy.frames import wrap
-from bob_interfaces.params import check_fields, param
+from bob_interfaces.params import Param, check_fields, param
+
+STAMPED = Param(False, "publish a TwistStamped in base_link with the command's stamp instead of a Twist")
 
 
 @dataclass(frozen=True)

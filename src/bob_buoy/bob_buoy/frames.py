@@ -33,3 +33,19 @@ def map_to_body(x: float, y: float, yaw: float, px: float, py: float) -> tuple[f
 def range_bearing(forward: float, left: float) -> tuple[float, float]:
     """Range (m) and bearing (rad, counter-clockwise from the bow) of a body-frame point."""
     return math.hypot(forward, left), math.atan2(left, forward)
+
+
+QUATERNION_TOLERANCE = 1e-3  # a unit quaternion's norm may be off 1 by this much (float32 drivers)
+
+
+def heading_of(x: float, y: float, z: float, w: float, yaw_variance: float) -> float | str:
+    """The yaw of an IMU's orientation, or why there is none: `imu_no_orientation` (sensor_msgs/Imu marks an
+    IMU without an orientation estimate with a covariance whose first element is -1), `imu_non_finite`,
+    `imu_bad_quaternion` (not of unit norm)."""
+    if yaw_variance == -1.0:
+        return "imu_no_orientation"
+    if not all(math.isfinite(v) for v in (x, y, z, w)):
+        return "imu_non_finite"
+    if abs(math.sqrt(x * x + y * y + z * z + w * w) - 1.0) > QUATERNION_TOLERANCE:
+        return "imu_bad_quaternion"
+    return yaw_of(x, y, z, w)

@@ -18,11 +18,13 @@ import math
 from dataclasses import dataclass
 
 from bob_buoy.geofence import Geofence, nearest_on_segment, signed_area
-from bob_interfaces.params import check_fields, param
+from bob_interfaces.params import Param, check_fields, param
 
 NS_PER_S = 1_000_000_000
 RULES = ("emergency_stop", "operator_hold", "pose_stale", "geofence", "return_to_point", "agent")
 TINY = 1e-9  # m: a buoy this close to the border has no direction to it
+RATE = Param(2.0, "while a rule overrides the agent, the gate sends its command this often (ROS time; 0: only "
+             "in answer to the agent's commands, as a lockstep simulation wants)", unit="Hz", low=0.0, high=100.0)
 
 
 @dataclass(frozen=True)

@@ -9,13 +9,14 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from bob_buoy.frames import body_to_map, wrap
+from bob_buoy.frames import BODY_FRAME, body_to_map, wrap
 from bob_buoy.history import History
-from bob_interfaces.params import check_fields, param
+from bob_interfaces.params import Param, check_fields, param
 
 NS_PER_S = 1_000_000_000
 PENDING = 16
 Position = tuple[float, float]
+FRAME_PARAM = Param(BODY_FRAME, "frame_id the contacts must carry (the buoy's body frame)")
 
 
 def blend_position(a: Position, b: Position, w: float) -> Position:
