@@ -32,8 +32,9 @@ PARAMETERS: dict[str, Param] = {
 
 
 class DriveBridgeNode(Node):
-    def __init__(self, namespace: str | None = None) -> None:
-        super().__init__("drive_bridge", namespace=namespace or "")
+    def __init__(self, namespace: str | None = None, **options) -> None:
+        """`options`: rclpy Node options (context, ...), for a host running several buoys."""
+        super().__init__("drive_bridge", namespace=namespace or "", **options)
         value = declare(self, PARAMETERS)
         self.rules = DriveRules(**{name: value[name] for name in params_of(DriveRules)})
         self.stamped = value["stamped"]

@@ -61,8 +61,9 @@ def gate_from(node: Node) -> Gate:
 
 
 class GateNode(Node):
-    def __init__(self, namespace: str | None = None) -> None:
-        super().__init__("gate", namespace=namespace or "")
+    def __init__(self, namespace: str | None = None, **options) -> None:
+        """`options`: rclpy Node options (context, ...), for a host running several buoys."""
+        super().__init__("gate", namespace=namespace or "", **options)
         self.gate = gate_from(self)
         self.rate = self.get_parameter("rate").value
         self.gated_pub = self.create_publisher(TwistStamped, CMD_VEL_GATED, topics.STEP_QOS)
@@ -71,7 +72,7 @@ class GateNode(Node):
             self.create_subscription(TwistStamped, topics.CMD_VEL, self.on_command, topics.STEP_QOS),
             self.create_subscription(PointStamped, RETURN_POINT, self.on_return_point, topics.STEP_QOS),
         ]
-        self.services = [
+        self.service_handles = [
             self.create_service(SetBool, f"~/{name}", lambda req, res, name=name: self.on_service(name, req, res))
             for name in ("estop", "hold", "return")
         ]

@@ -25,8 +25,9 @@ PARAMETERS: dict[str, Param] = {**params_of(Datum), **params_of(GpsRules)}
 
 
 class GpsBridgeNode(Node):
-    def __init__(self, namespace: str | None = None) -> None:
-        super().__init__("gps_bridge", namespace=namespace or "")
+    def __init__(self, namespace: str | None = None, **options) -> None:
+        """`options`: rclpy Node options (context, ...), for a host running several buoys."""
+        super().__init__("gps_bridge", namespace=namespace or "", **options)
         value = declare(self, PARAMETERS)
         self.datum = Datum(**{name: value[name] for name in params_of(Datum)})
         self.rules = GpsRules(**{name: value[name] for name in params_of(GpsRules)})

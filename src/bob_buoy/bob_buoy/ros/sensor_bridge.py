@@ -39,8 +39,9 @@ def read_stamp(msg, counted: Counted, kind: str) -> int | None:
 
 
 class SensorBridgeNode(Node):
-    def __init__(self, namespace: str | None = None) -> None:
-        super().__init__("sensor_bridge", namespace=namespace or "")
+    def __init__(self, namespace: str | None = None, **options) -> None:
+        """`options`: rclpy Node options (context, ...), for a host running several buoys."""
+        super().__init__("sensor_bridge", namespace=namespace or "", **options)
         value = declare(self, PARAMETERS)
         self.body_frame = value["body_frame"]
         self.core = SensorCore(SensingRules(**{name: value[name] for name in params_of(SensingRules)}))
