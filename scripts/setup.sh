@@ -62,6 +62,11 @@ setup_cli() {
       "$(grep "^ros-jazzy-${msgs//_/-}==" "$root/scripts/requirements.txt")" >> "$cli/ros2cli-install.log" 2>&1 \
       || fail "pip install of $msgs into $cli failed (log: $cli/ros2cli-install.log)"
   done
+  # bob_buoy's launch-time dependency (buoy.launch.py checks the buoy's YAML, geofence in metres included),
+  # as rosdep installs python3-pymap3d beside a ROS install.
+  "$cli/bin/python" -c "import pymap3d" 2>/dev/null \
+    || "$cli/bin/python" -m pip install -q --disable-pip-version-check "$(grep '^pymap3d==' "$root/scripts/requirements.txt")" \
+      >> "$cli/ros2cli-install.log" 2>&1 || fail "pip install of pymap3d into $cli failed (log: $cli/ros2cli-install.log)"
 }
 
 setup_chromium() {

@@ -36,7 +36,7 @@ def test_the_example_gives_every_node_its_parameters() -> None:
         (lambda c: c["buoy"].update(datum="oslo"), "buoy.datum", "[lat, lon] in degrees"),
         (lambda c: c["buoy"].pop("datum"), "buoy.datum", "[lat, lon] in degrees"),
         (lambda c: c["buoy"].update(geofence=[[59.895, 10.69], [59.905, 10.71], [59.905, 10.69], [59.895, 10.71]]),
-         "buoy.geofence", "a simple polygon"),  # fmt: skip
+         "buoy.geofence", "a simple polygon"),
         (lambda c: c["buoy"].update(geofence=[[59.895, 10.69], [59.905]]), "buoy.geofence[1]", "[lat, lon]"),
         (lambda c: c["buoy"].update(fleet_size=-2), "buoy.fleet_size", "an integer"),
         (lambda c: c["buoy"].update(use_sim_time=1), "buoy.use_sim_time", "true or false"),

@@ -46,7 +46,10 @@ def test_a_datum_out_of_range_is_refused_naming_the_field(field, value) -> None:
     assert error.value.name == field and "a finite number in [-" in error.value.allowed
 
 
-def fix(lat=59.9, lon=10.7, status=0, cov=GOOD_COV, kind=APPROXIMATED, stamp=5, rules=GpsRules()):
+DEFAULT_RULES = GpsRules()
+
+
+def fix(lat=59.9, lon=10.7, status=0, cov=GOOD_COV, kind=APPROXIMATED, stamp=5, rules=DEFAULT_RULES):
     return read_fix(OSLO, rules, stamp, status, lat, lon, cov, kind)
 
 
@@ -107,7 +110,7 @@ def test_a_geofence_in_degrees_that_is_not_simple_is_refused_naming_the_field() 
         Geofence.from_geodetic("geofence", bow_tie, OSLO)
     assert error.value.name == "geofence" and "simple polygon" in error.value.allowed and "cross" in str(error.value)
     for bad in ([59.9, 10.7, 59.91], [59.9, 10.7, 95.0, 10.7, 59.9, 10.8]):
-        with pytest.raises(ParameterError, match="^geofence="):
+        with pytest.raises(ParameterError, match=r"^geofence="):
             Geofence.from_geodetic("geofence", bad, OSLO)
 
 

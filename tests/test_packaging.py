@@ -84,6 +84,7 @@ def test_bob_sim_console_command_is_installed_in_the_venv() -> None:
 ROSDEP_KEYS = {
     "numpy": "python3-numpy", "yaml": "python3-yaml", "numba": "python3-numba", "matplotlib": "python3-matplotlib",
     "dask": "python3-dask", "tqdm": "python3-tqdm", "rosbags": "python3-rosbags-pip",
+    "pymap3d": "python3-pymap3d",
 }  # fmt: skip
 SOURCES = {"bob_bringup": "launch"}  # where a package's code is, if not in its Python package
 

@@ -114,3 +114,67 @@ def test_a_namespaced_fleet_launch_runs_under_its_namespace(built_workspace: Pat
     reference = batch_result({"agents": 4, "k": 2, "arena": 8.0, "steps": 600, "seed": 3})
     assert metrics["complete"] and metrics["xi"] == reference.xi_per_replica()[0]
     assert metrics["theta"] == reference.theta_per_replica()[0]
+
+
+BUOY_NODES = {"agent", "gps_bridge", "sensor_bridge", "drive_bridge", "gate"}
+
+
+def test_buoy_launch_starts_a_whole_buoy_from_its_yaml_under_the_fleet_namespace(
+    built_workspace: Path, domain: int, tmp_path: Path
+) -> None:
+    """The example buoy YAML with fleet_size 7: every node of the buoy in /fleet_b/bob_3, every topic and
+    /diagnostics under /fleet_b; a fix published with `ros2 topic pub` comes out as the agent's pose in
+    map metres; `ros2 service call` holds the buoy and its gate says so on /diagnostics."""
+    env = cli_env(domain, tmp_path)
+    log = tmp_path / "launch.log"
+    ns = "/fleet_b/bob_3"
+    with Daemon(env), log.open("w") as output:
+        launch = subprocess.Popen(
+            command(["launch", "bob_bringup", "buoy.launch.py", f"namespace:={ns}", "fleet_size:=7"], built_workspace),
+            env=env, stdout=output, stderr=subprocess.STDOUT, start_new_session=True,
+        )  # fmt: skip
+        try:
+            state = poll(["lifecycle", "get", f"{ns}/agent"], env, lambda out: "active [3]" in out, timeout=60)
+            assert state.strip() == "active [3]", state + log.read_text()[-2000:]
+            nodes = set(poll(["node", "list"], env, lambda out: len(out.split()) >= 5).split())
+            assert {n for n in nodes if not n.startswith("/launch_ros_")} == {f"{ns}/{name}" for name in BUOY_NODES}
+            assert ros2(["param", "get", f"{ns}/agent", "fleet_size"], env).strip() == "Integer value is: 7"
+            assert ros2(["param", "get", f"{ns}/gate", "geofence_margin_m"], env).strip() == "Double value is: 20.0"
+            fix = ("{header: {frame_id: gps}, status: {status: 0}, latitude: 59.9001, longitude: 10.7, "
+                   "position_covariance_type: 1, position_covariance: [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]}")  # fmt: skip
+            publisher = subprocess.Popen(
+                command(["topic", "pub", "-r", "5", f"{ns}/fix", "sensor_msgs/msg/NavSatFix", fix]),
+                env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+            )  # fmt: skip
+            try:
+                pose = ros2(["topic", "echo", "--once", f"{ns}/pose", "geometry_msgs/msg/PoseStamped"], env)
+            finally:
+                stop_launch(publisher)
+            assert "frame_id: map" in pose and re.search(r"y: 11\.14\d+", pose), pose
+            topics_listed = set(poll(["topic", "list"], env, lambda out: f"{ns}/cmd_vel_gated" in out).split())
+            want = {f"{ns}/{t}" for t in ("fix", "imu", "contacts", "pose", "detections", "cmd_vel", "cmd_vel_gated",
+                                          "drive_cmd", "inbox", "beacon")} | {"/fleet_b/diagnostics"}  # fmt: skip
+            assert want <= topics_listed, sorted(want - topics_listed)
+            assert {t for t in topics_listed if not t.startswith("/fleet_b/")} <= {"/rosout", "/parameter_events"}
+            answer = ros2(["service", "call", f"{ns}/gate/hold", "std_srvs/srv/SetBool", "{data: true}"], env)
+            assert "success=True" in answer and "operator_hold" in answer, answer
+            held = poll(["topic", "echo", "--once", "/fleet_b/diagnostics", "diagnostic_msgs/msg/DiagnosticArray"],
+                        env, lambda out: f"name: {ns}/gate" in out and "operator_hold: held" in out, timeout=30)
+            assert "operator_hold: held by the operator" in held, held
+        finally:
+            stopped = stop_launch(launch)
+    assert stopped, log.read_text()[-2000:]
+    assert "operator command on /fleet_b/bob_3/gate/hold: operator hold engaged" in log.read_text()
+
+
+def test_buoy_launch_refuses_a_bad_yaml_naming_the_field(built_workspace: Path, domain: int, tmp_path: Path) -> None:
+    bad = tmp_path / "buoy.yaml"
+    bow_tie = "[[59.9, 10.7], [59.91, 10.72], [59.91, 10.7], [59.9, 10.72]]"
+    bad.write_text(f"buoy:\n  datum: [59.9, 10.7]\n  geofence: {bow_tie}\n")
+    done = subprocess.run(
+        command(["launch", "bob_bringup", "buoy.launch.py", f"config:={bad}"], built_workspace),
+        env=cli_env(domain, tmp_path), capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert done.returncode != 0
+    assert "buoy.geofence=" in done.stderr + done.stdout and "a simple polygon" in done.stderr + done.stdout
+    assert "process started" not in done.stdout + done.stderr  # nothing started
