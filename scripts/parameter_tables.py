@@ -12,10 +12,18 @@ import sys
 from pathlib import Path
 
 from bob_agent.node import PARAMETERS as AGENT
+from bob_buoy.ros.drive_bridge import PARAMETERS as DRIVE_BRIDGE
+from bob_buoy.ros.gate_node import PARAMETERS as GATE
+from bob_buoy.ros.gps_bridge import PARAMETERS as GPS_BRIDGE
+from bob_buoy.ros.sensor_bridge import PARAMETERS as SENSOR_BRIDGE
 from bob_interfaces.params import markdown_table
 
 ROOT = Path(__file__).resolve().parents[1]
-TABLES = {(ROOT / "docs" / "DEPLOY.md", "bob-agent"): AGENT}
+DEPLOY = ROOT / "docs" / "DEPLOY.md"
+TABLES = {
+    (DEPLOY, "bob-agent"): AGENT, (DEPLOY, "bob-gps-bridge"): GPS_BRIDGE, (DEPLOY, "bob-sensor-bridge"): SENSOR_BRIDGE,
+    (DEPLOY, "bob-drive-bridge"): DRIVE_BRIDGE, (DEPLOY, "bob-gate"): GATE,
+}  # fmt: skip
 BLOCK = "<!-- parameters: {name} -->\n(.*?)<!-- end parameters -->"
 
 
