@@ -83,8 +83,11 @@ def test_buoy_launch_brings_the_lifecycle_agent_to_active_or_leaves_it(
                 else:
                     state = poll(["lifecycle", "get", node], env, lambda out: "unconfigured" in out)
                     assert state.strip() == "unconfigured [1]", state
+                    # unconfigured, a parameter can be set: the next configure reads it
+                    assert "Set parameter successful" in ros2(["param", "set", node, "fleet_size", "6"], env)
                     assert "Transitioning successful" in ros2(["lifecycle", "set", node, "configure"], env)
                     assert ros2(["lifecycle", "get", node], env).strip() == "inactive [2]"
+                    assert ros2(["param", "get", node, "fleet_size"], env).strip() == "Integer value is: 6"
             finally:
                 stopped = stop_launch(launch)
             assert stopped, log.read_text()[-2000:]  # the agent ended on Ctrl-C by itself

@@ -1,9 +1,11 @@
 """The agent as a managed (lifecycle) node, for a buoy's supervisor: `bob-agent-lifecycle`.
 
 unconfigured --configure--> inactive: parameters are read and checked, topics are created, nothing
-is published. inactive --activate--> active: the agent acts as `bob-agent` does. active
---deactivate--> inactive: one zero cmd_vel, then no command at all (the buoy holds station); inputs
-are ignored, the strategy state is kept. cleanup drops the topics and the state; shutdown ends.
+is published. From then on the parameters are read-only: a `ros2 param set` is refused, naming why
+(it would change nothing until the next configure); after cleanup they can be set again.
+inactive --activate--> active: the agent acts as `bob-agent` does. active --deactivate--> inactive:
+one zero cmd_vel, then no command at all (the buoy holds station); inputs are ignored, the strategy
+state is kept. cleanup drops the topics and the state; shutdown ends.
 
     bob-agent-lifecycle --ros-args -r __ns:=/bob_3 -p fleet_size:=50
     ros2 lifecycle set /bob_3/agent configure && ros2 lifecycle set /bob_3/agent activate
@@ -11,7 +13,9 @@ are ignored, the strategy state is kept. cleanup drops the topics and the state;
 
 import sys
 
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
+from rclpy.parameter import Parameter
 
 from bob_agent.node import PARAMETERS, AgentPorts, core_from
 from bob_interfaces import spinning
@@ -27,6 +31,17 @@ class LifecycleAgentNode(LifecycleNode):
         declare(self, PARAMETERS, read_only=False)
         self.ports: AgentPorts | None = None
         self.finished = False  # shut down: the program ends
+        self.add_on_set_parameters_callback(self.refuse_once_configured)
+
+    def refuse_once_configured(self, parameters: list[Parameter]) -> SetParametersResult:
+        """Parameters are read on configure: while configured a change would be silently ignored, so it is
+        refused, naming why and what to do."""
+        if self.ports is None:
+            return SetParametersResult(successful=True)
+        names = ", ".join(p.name for p in parameters)
+        reason = (f"{names}: the agent read its parameters when it was configured and is still configured; "
+                  "deactivate and clean it up (ros2 lifecycle set ... cleanup), set them, then configure again")
+        return SetParametersResult(successful=False, reason=reason)
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         try:
