@@ -245,13 +245,15 @@ def test_the_buoy_must_belong_to_its_fleet() -> None:
 def test_timer_mode_steps_on_the_clock_it_is_given_only() -> None:
     agent = AgentCore(AgentParams(), Rules(buoy_id=0, timed=True, seconds_per_step=0.5), seed=0)
     assert agent.tick(10**9) == []  # no pose yet
-    agent.on_pose(messages.pose_stamped(1.0, 2.0, messages.Time(sec=1, nanosec=123)))  # stamps need not be on a step
+    stamp = messages.Time(sec=1, nanosec=123)  # stamps need not be on a step
+    agent.on_pose(messages.pose_stamped(1.0, 2.0, stamp), 1_000_000_200)
     first = agent.tick(1_700_000_000)  # 1.7 s: step 3
     assert [o.step for o in first if isinstance(o, BeaconRow | Command)] == [3, 3]
     assert agent.tick(1_900_000_000) == []  # still step 3
+    agent.on_pose(messages.pose_stamped(1.0, 2.0, messages.Time(sec=4, nanosec=900_000_000)), 4_950_000_000)
     later = agent.tick(5_000_000_000)
     assert command(later).step == 10
-    agent.on_pose(messages.pose_stamped(1.0, 2.0, messages.Time(sec=9, nanosec=0)))  # step 18 > clock step 10
+    agent.on_pose(messages.pose_stamped(1.0, 2.0, messages.Time(sec=9, nanosec=0)), 5_000_000_001)  # after the clock
     assert agent.rejected == {"pose_future": 1}
 
 
@@ -361,7 +363,16 @@ def flatten(events) -> list[tuple[str, object]]:
 @given(params=PARAMS, rules=RULES, events=EVENTS, seed=st.integers(0, 2**63 - 1))
 def test_arbitrary_messages_never_raise_nor_yield_a_bad_command(params, rules, events, seed) -> None:
     agent = AgentCore(params, rules, seed)
-    handlers = {"pose": agent.on_pose, "detections": agent.on_detections, "inbox": agent.on_inbox, "tick": agent.tick}
+    clock = [0]  # the ROS clock as the node gives it: the latest tick's
+
+    def tick(ns: int) -> list:
+        clock[0] = max(clock[0], ns)
+        return agent.tick(ns)
+
+    handlers = {
+        "pose": lambda m: agent.on_pose(m, clock[0]), "detections": lambda m: agent.on_detections(m, clock[0]),
+        "inbox": lambda m: agent.on_inbox(m, clock[0]), "tick": tick,
+    }  # fmt: skip
     limit = params.v_max * rules.metres_per_unit / rules.seconds_per_step * (1 + 1e-12)
     for kind, message in flatten(events):
         for out in handlers[kind](message):

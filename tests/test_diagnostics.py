@@ -21,7 +21,7 @@ def values(status) -> dict[str, str]:
 def test_the_agent_reports_its_state_and_warns_while_it_rejects_inputs() -> None:
     core = AgentCore(AgentParams(k=2), Rules(buoy_id=0, fleet_size=3, arena=10.0), seed=1)
     health = AgentDiagnostics("/bob_0/agent", "bob_0", core)
-    [before] = health.report(active=True)
+    [before] = health.report(active=True, clock_ns=0)
     assert before.level == diagnostics.OK and before.message == "waiting for the first step"
     assert values(before)["last_step"] == "none" and values(before)["newest_beacon_age_steps"] == "none"
     assert values(before)["repulsion_radius_m"] == "none"
@@ -30,13 +30,13 @@ def test_the_agent_reports_its_state_and_warns_while_it_rejects_inputs() -> None
         core.on_detections(messages.pose_array([], CLOCK.stamp(t)))
     rows = [BeaconRow(1, 1, 1.0, 1.0, None, False), BeaconRow(7, 3, 0.0, 0.0, None, False)]  # 7: not in the fleet
     core.on_inbox(messages.beacon_rows_message([messages.beacon_values(r) for r in rows]))
-    [warned] = health.report(active=True)
+    [warned] = health.report(active=True, clock_ns=0)
     assert warned.level == diagnostics.WARN and "beacon_unknown_sender 1" in warned.message
     got = values(warned)
     assert got["last_step"] == "3" and got["newest_beacon_age_steps"] == "2" and got["mode"] == "search"
     assert got["rejected.beacon_unknown_sender"] == "1" and got["rejected_total"] == "1"
     assert float(got["repulsion_radius_m"]) == core.state.radius > AgentParams().r_min  # grown while searching
-    [calm] = health.report(active=False)  # nothing new rejected since
+    [calm] = health.report(active=False, clock_ns=0)  # nothing new rejected since
     assert calm.level == diagnostics.OK and calm.message == "inactive: holding station"
     assert values(calm)["rejected_total"] == "1" and values(calm)["active"] == "false"
 
@@ -72,5 +72,5 @@ def test_the_agent_reports_its_repulsion_radius_in_metres() -> None:
     health = AgentDiagnostics("/bob_0/agent", "bob_0", core)
     core.on_pose(messages.pose_stamped(0.0, 0.0, CLOCK.stamp(1)))
     core.on_detections(messages.pose_array([], CLOCK.stamp(1)))
-    [status] = health.report(active=True)
+    [status] = health.report(active=True, clock_ns=0)
     assert float(values(status)["repulsion_radius_m"]) == 250.0 * core.state.radius

@@ -14,6 +14,8 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>lifecycle_msgs</exec_depend>
+  <!-- rcl_interfaces/SetParametersResult: a configured lifecycle agent refuses parameter changes -->
+  <exec_depend>rcl_interfaces</exec_depend>
   <!-- /clock, read by rclpy when the agent runs with use_sim_time -->
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>bob_interfaces</exec_depend>

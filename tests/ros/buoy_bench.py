@@ -13,6 +13,7 @@ from geometry_msgs.msg import Pose, PoseArray, PoseStamped, Twist, TwistStamped
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, NavSatFix
+from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 
 from bob_buoy.geodesy import Datum
@@ -33,7 +34,7 @@ class Bench:
         path.write_text(yaml.safe_dump({f"{NAMESPACE}/{n}": {"ros__parameters": p} for n, p in params.items()}))
         self.context = rclpy.Context()
         rclpy.init(args=["bench", "--ros-args", "--params-file", str(path)], context=self.context, domain_id=domain_id)
-        self.datum = datum
+        self.datum, self.domain_id = datum, domain_id
         made = [GpsBridgeNode, SensorBridgeNode, DriveBridgeNode, GateNode]
         self.nodes = [cls(NAMESPACE, context=self.context) for cls in made]
         self.gate = self.nodes[3]
@@ -41,9 +42,11 @@ class Bench:
         pub = self.node.create_publisher
         self.fix_pub, self.imu_pub = pub(NavSatFix, "fix", RELIABLE), pub(Imu, "imu", RELIABLE)
         self.contacts_pub, self.cmd_pub = pub(PoseArray, "contacts", RELIABLE), pub(TwistStamped, "cmd_vel", RELIABLE)
-        self.got: dict[str, list] = {"pose": [], "detections": [], "cmd_vel_gated": [], "drive_cmd": [], "diag": []}
+        self.got: dict[str, list] = {key: [] for key in ("pose", "detections", "cmd_vel_gated", "drive_cmd", "diag",
+                                                         "beacon", "cmd_vel")}  # fmt: skip
         for kind, topic in ((PoseStamped, "pose"), (PoseArray, "detections"), (TwistStamped, "cmd_vel_gated"),
-                            (Twist, "drive_cmd"), (DiagnosticArray, "/diagnostics")):  # fmt: skip
+                            (Twist, "drive_cmd"), (DiagnosticArray, "/diagnostics"), (Float64MultiArray, "beacon"),
+                            (TwistStamped, "cmd_vel")):  # fmt: skip
             key = "diag" if topic == "/diagnostics" else topic
             self.node.create_subscription(kind, topic, lambda m, key=key: self.got[key].append(m), RELIABLE)
         self.clients = {n: self.node.create_client(SetBool, f"gate/{n}") for n in ("estop", "hold", "return")}

@@ -7,7 +7,7 @@ import subprocess
 
 import pytest
 from buoy_bench import Bench
-from conftest import PY
+from conftest import PY, domain_env
 
 from bob_buoy.geodesy import Datum
 from bob_sim.ros.domain import DomainLease
@@ -38,10 +38,15 @@ def test_a_bridge_rejects_a_bad_parameter_naming_it(module: str, override: str, 
         assert "a simple polygon" in done.stderr and "cross" in done.stderr
 
 
+def bench_env(bench: Bench) -> dict[str, str]:
+    return domain_env(bench.domain_id)
+
+
 @pytest.fixture
 def bench(tmp_path, monkeypatch):
     monkeypatch.setenv("FASTDDS_BUILTIN_TRANSPORTS", "SHM")
     lease = DomainLease()
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(lease.domain_id))
     fence = [v for east, north in FENCE_M for v in DATUM.to_geodetic(east, north)]
     datum = {"datum_lat": DATUM.datum_lat, "datum_lon": DATUM.datum_lon}
     params = {
@@ -129,3 +134,51 @@ def test_outside_the_geofence_the_gate_steers_back_and_return_keeps_station(benc
     assert bench.spin_until(lambda: bench.got["cmd_vel_gated"][-1].twist.linear.x < 0, every=drifted)
     gated = bench.got["cmd_vel_gated"][-1].twist.linear
     assert gated.x < 0 < gated.y  # back toward the point, not the agent's east
+
+
+def test_an_agent_in_timer_mode_follows_the_fix_and_a_dead_gps_holds_the_buoy(bench: Bench) -> None:
+    """The real agent (timer mode, 2 steps a second) behind the GPS bridge and the gate: its beacon carries
+    the newest fix, its commands pass the gate; with the GPS stopped the gate holds the buoy, the agent
+    stops stepping and both say GPS lost; with no inbox at all the agent says it decides alone."""
+    params = {"rate": 2.0, "seconds_per_step": 0.5, "fleet_size": 5, "pose_timeout_s": 1.5, "inbox_timeout_s": 1.0}
+    args = [item for name, value in params.items() for item in ("-p", f"{name}:={value}")]
+    command = [PY, "-m", "bob_agent.node", "--ros-args", "-r", "__ns:=/bob_3", *args]
+    agent = subprocess.Popen(command, env=bench_env(bench), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        east = [10.0]
+
+        def drivers() -> None:
+            east[0] += 0.05
+            bench.publish_fix(east[0], 0.0)
+            bench.publish_heading(0.0)
+
+        got = bench.spin_until(lambda: len(bench.got["beacon"]) >= 6, every=drivers, timeout=30)
+        if not got:
+            agent.terminate()
+            raise AssertionError(({k: len(v) for k, v in bench.got.items()}, agent.communicate(timeout=30)[0][-3000:]))
+        fixes = [p.pose.position.x for p in bench.got["pose"]]
+        for row in bench.got["beacon"][-4:]:
+            assert row.data[2] in fixes  # the beacon's x is a fix's, bit for bit
+        assert bench.got["beacon"][-1].data[2] > bench.got["beacon"][-4].data[2]  # and follows it east
+        passed = lambda: any(g.header.stamp == c.header.stamp and g.twist == c.twist  # noqa: E731
+                             for g in bench.got["cmd_vel_gated"] for c in bench.got["cmd_vel"][-3:])  # fmt: skip
+        assert bench.spin_until(passed, every=drivers, timeout=10)  # the agent's commands pass the gate unchanged
+        assert bench.spin_until(lambda: "deciding alone" in (bench.status("agent") or {}).get("message", ""),
+                                every=drivers, timeout=10)  # fmt: skip
+        heading_only = lambda: bench.publish_heading(0.0)  # noqa: E731 - the GPS is dead, the IMU is not
+        commands = len(bench.got["cmd_vel"])
+        assert drive_cmd_is(bench, 0.0, 0.0, every=heading_only, timeout=10)
+        assert bench.spin_until(lambda: "GPS lost" in (bench.status("agent") or {}).get("message", ""),
+                                every=heading_only, timeout=10)  # fmt: skip
+        assert bench.status("agent")["level"] == b"\x02" and bench.status("agent")["values"]["gps"] == "lost"
+        assert bench.status("gate")["values"]["rule"] == "pose_stale"
+        stopped = len(bench.got["cmd_vel"])
+        bench.spin(2.0, heading_only)
+        assert len(bench.got["cmd_vel"]) == stopped > commands  # the agent no longer steps
+        assert bench.got["drive_cmd"][-1].linear.x == 0.0
+        assert bench.spin_until(lambda: len(bench.got["cmd_vel"]) > stopped, every=drivers, timeout=10)  # back
+    finally:
+        agent.terminate()
+        log = agent.communicate(timeout=30)[0]
+    assert "GPS lost: the newest pose is" in log and "GPS back: stepping again" in log, log[-2000:]
+    assert "inbox silent: deciding alone" in log

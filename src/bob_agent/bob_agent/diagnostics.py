@@ -1,6 +1,7 @@
 """The agent's /diagnostics status: rejected inputs by reason, age of the newest beacon held, last step,
-mode and repulsion radius (in metres; the markers node can draw it). WARN while inputs are being
-rejected (more since the previous report), else OK."""
+mode and repulsion radius (in metres; the markers node can draw it); in timer mode also the age of the
+newest pose and inbox. ERROR while the GPS is lost (timer mode: no step), WARN while inputs are being
+rejected (more since the previous report) or the agent decides alone (no inbox), else OK."""
 
 from diagnostic_msgs.msg import DiagnosticStatus
 
@@ -23,7 +24,7 @@ class AgentDiagnostics:
             return None
         return self.core.now - max(row.step for row in heard.values())
 
-    def report(self, active: bool) -> list[DiagnosticStatus]:
+    def report(self, active: bool, clock_ns: int) -> list[DiagnosticStatus]:
         core = self.core
         counts = dict(core.rejected)
         before = self.reported
@@ -38,16 +39,36 @@ class AgentDiagnostics:
             "newest_beacon_age_steps": "none" if age is None else age,
             "beacons_held": len(core.heard),
             diagnostics.REPULSION_RADIUS: "none" if state is None else state.radius * core.rules.metres_per_unit,
+            **self._timer_values(clock_ns),
             "rejected_total": sum(counts.values()),
             **{f"rejected.{reason}": n for reason, n in sorted(counts.items())},
         }
-        if new:
+        if core.rules.timed and active and core.gps_lost(clock_ns):
+            level = diagnostics.ERROR
+            age = core.pose_age_ns(clock_ns)
+            message = "GPS lost: " + ("no pose yet" if age is None else f"the newest pose is {age / 1e9:.1f} s old")
+        elif new:
             level = diagnostics.WARN
             message = "rejected since the last report: " + ", ".join(f"{r} {n}" for r, n in sorted(new.items()))
+        elif core.rules.timed and active and core.alone(clock_ns):
+            level = diagnostics.WARN
+            message = f"inbox silent: deciding alone; {self._state(active)}"
         else:
             level = diagnostics.OK
             message = self._state(active)
         return [diagnostics.status(level, self.name, message, self.hardware_id, values)]
+
+    def _timer_values(self, clock_ns: int) -> dict[str, object]:
+        core = self.core
+        if not core.rules.timed:
+            return {}
+        pose, inbox = core.pose_age_ns(clock_ns), core.inbox_age_ns(clock_ns)
+        return {
+            "gps": "lost" if core.gps_lost(clock_ns) else "ok",
+            "pose_age_s": "none" if pose is None else pose / 1e9,
+            "alone": core.alone(clock_ns),
+            "inbox_age_s": "none" if inbox is None else inbox / 1e9,
+        }
 
     def _state(self, active: bool) -> str:
         if not active:

@@ -7,7 +7,12 @@ stamps in the future or older than `beacon_max_age` steps, senders outside the f
 metres on every topic (pose, detections, beacon and inbox rows, cmd_vel in m/s) and model units inside,
 the scale being `metres_per_unit` (1.0 in simulation, where every conversion is exact). Time is the
 step of ROS-time stamps only: in event mode the buoy's own pose stamps define the current step; in
-timer mode the node passes the step of its ROS clock (sim time in simulation) to `tick`.
+timer mode (on a buoy) the node passes its ROS clock (sim time in simulation) with every input and to
+`tick`: a stamp is judged against the clock when it arrives (after it: `future`), and each tick
+perceives at the step of the clock with the newest pose that has arrived (its stamp at or before the
+tick), so the timer's phase against the GPS never decides which fixes count. A pose older than
+`pose_timeout_s` at a tick is a lost GPS: the agent does not step (the gate holds the buoy) and its
+diagnostics say so; an inbox silent for `inbox_timeout_s` leaves it deciding alone, and it says so.
 """
 
 import math
@@ -54,6 +59,11 @@ class Rules:
                                    "cmd_vel)", unit="m", low=0.0, low_open=True)  # fmt: skip
     seconds_per_step: float = param(1.0, "seconds of ROS time per model step (at least 1 ns: stamps are whole "
                                     "nanoseconds)", unit="s", low=1e-9)  # fmt: skip
+    pose_timeout_s: float = param(3.0, "timer mode: a newest pose older than this at a tick is a lost GPS: no "
+                                  "step until a fresh one (the gate holds the buoy)", unit="s", low=0.0,
+                                  low_open=True)  # fmt: skip
+    inbox_timeout_s: float = param(5.0, "timer mode: an inbox silent for longer than this leaves the agent deciding "
+                                   "alone (it says so on /diagnostics)", unit="s", low=0.0, low_open=True)  # fmt: skip
     timed: bool = False  # step on `tick` (rate > 0) instead of on each pose + detections pair
 
     def __post_init__(self) -> None:
@@ -93,7 +103,11 @@ class AgentCore:
         self.rejected = Rejections()
         self.inputs = StepAssembly(("pose", "detections"), self.rejected)  # event mode
         self.now: int | None = None  # the latest step known (pose stamps, or the clock in timer mode)
-        self.latest_pose: tuple[int, float, float] | None = None  # timer mode
+        self.latest_pose: tuple[int, float, float] | None = None  # timer mode: stamp (ns), x, y
+        self.first_tick: int | None = None  # timer mode: the clock (ns) of the first tick
+        self.inbox_heard: int | None = None  # timer mode: the clock (ns) when the last inbox arrived
+        self.pose_timeout_ns = round(rules.pose_timeout_s * 1e9)
+        self.inbox_timeout_ns = round(rules.inbox_timeout_s * 1e9)
         self.fresh_detections: list[tuple[float, float]] | None = None  # timer mode: newest since the last step
         self.mode: int | None = None
 
@@ -136,20 +150,43 @@ class AgentCore:
             self.reject(f"{kind}_{error.reason}")
             return None
 
-    def _timed_stamp_ok(self, kind: str, step: int, newest: int | None) -> bool:
-        """Timer mode: not after the clock, not before `newest`."""
-        if self.now is not None and step > self.now:
+    def _timed_stamp_ok(self, kind: str, ns: int, clock_ns: int | None, older: bool) -> bool:
+        """Timer mode: a stamp not after the clock when it arrives (the node always gives the clock), and not
+        `older` than what is held."""
+        if clock_ns is not None and ns > clock_ns:
             self.reject(f"{kind}_future")
             return False
-        if newest is not None and step < newest:
+        if older:
             self.reject(f"{kind}_stale")
             return False
         return True
 
+    # ---- timer mode's state ----
+
+    def pose_age_ns(self, clock_ns: int) -> int | None:
+        """How old the newest pose is at `clock_ns` (None before any)."""
+        return None if self.latest_pose is None else clock_ns - self.latest_pose[0]
+
+    def gps_lost(self, clock_ns: int) -> bool:
+        """Timer mode: no pose yet after the first tick, or the newest older than pose_timeout_s."""
+        age = self.pose_age_ns(clock_ns)
+        return (self.first_tick is not None) if age is None else age > self.pose_timeout_ns
+
+    def inbox_age_ns(self, clock_ns: int) -> int | None:
+        return None if self.inbox_heard is None else clock_ns - self.inbox_heard
+
+    def alone(self, clock_ns: int) -> bool:
+        """Timer mode: no inbox for longer than inbox_timeout_s (or none yet since the first tick)."""
+        if not self.rules.timed or self.first_tick is None:
+            return False
+        since = self.first_tick if self.inbox_heard is None else self.inbox_heard
+        return self.inbox_heard is None or clock_ns - since > self.inbox_timeout_ns
+
     # ---- inputs ----
 
-    def on_pose(self, msg: PoseStamped | Odometry) -> list[Output]:
-        """The buoy's own position, from a PoseStamped or (as robot_localization publishes it) an Odometry."""
+    def on_pose(self, msg: PoseStamped | Odometry, clock_ns: int | None = None) -> list[Output]:
+        """The buoy's own position, from a PoseStamped or (as robot_localization publishes it) an Odometry;
+        timer mode: `clock_ns` is the ROS clock when it arrived."""
         position = msg.pose.pose.position if isinstance(msg, Odometry) else msg.pose.position
         scale, exact = self.rules.metres_per_unit, not self.rules.timed
         got = self._read("pose", lambda: read_position(msg.header, position, self.clock, scale, exact))
@@ -161,11 +198,13 @@ class AgentCore:
             return []
         if not self.rules.timed:
             return self._assemble(step, "pose", (x, y))
-        if self._timed_stamp_ok("pose", step, self.latest_pose[0] if self.latest_pose else None):
-            self.latest_pose = (step, x, y)
+        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        older = self.latest_pose is not None and ns < self.latest_pose[0]
+        if self._timed_stamp_ok("pose", ns, clock_ns, older):
+            self.latest_pose = (ns, x, y)
         return []
 
-    def on_detections(self, msg: PoseArray) -> list[Output]:
+    def on_detections(self, msg: PoseArray, clock_ns: int | None = None) -> list[Output]:
         got = self._read(
             "detections", lambda: read_pose_array(msg, self.clock, self.rules.metres_per_unit, not self.rules.timed)
         )
@@ -177,7 +216,8 @@ class AgentCore:
             return []
         if not self.rules.timed:
             return self._assemble(step, "detections", points)
-        if self._timed_stamp_ok("detections", step, self.perceived):
+        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        if self._timed_stamp_ok("detections", ns, clock_ns, self.perceived is not None and step < self.perceived):
             self.fresh_detections = points
         return []
 
@@ -193,11 +233,14 @@ class AgentCore:
         metres = self.rules.metres_per_unit
         return scaled_row(row, lambda v: v * metres)
 
-    def on_inbox(self, msg: Float64MultiArray) -> list[Output]:
-        """Hear the inbox's usable rows (checked all at once, bob_agent.inbox), count the others, decide."""
+    def on_inbox(self, msg: Float64MultiArray, clock_ns: int | None = None) -> list[Output]:
+        """Hear the inbox's usable rows (checked all at once, bob_agent.inbox), count the others, decide;
+        timer mode: `clock_ns` is the ROS clock when it arrived (the radio is alive)."""
         if len(msg.data) % FIELDS:
             self.reject("inbox_bad_shape")
             return []
+        if self.rules.timed and clock_ns is not None:
+            self.inbox_heard = clock_ns
         if self.now is None:
             self.reject("inbox_before_first_step")
             return []
@@ -212,10 +255,15 @@ class AgentCore:
         return [] if self.rules.timed else self._decide()
 
     def tick(self, clock_ns: int) -> list[Output]:
-        """Timer mode: perceive at the clock's step with the latest pose and any new detections, decide."""
+        """Timer mode: perceive at the clock's step with the newest pose (unless it is older than
+        pose_timeout_s: the GPS is lost) and any new detections, decide."""
         step = self.clock.step_at(clock_ns)
         self.now = step if self.now is None else max(self.now, step)
-        if self.latest_pose is None or (self.perceived is not None and step <= self.perceived):
+        if self.first_tick is None:
+            self.first_tick = clock_ns
+        if self.latest_pose is None or self.gps_lost(clock_ns):
+            return []
+        if self.perceived is not None and step <= self.perceived:
             return []
         _, x, y = self.latest_pose
         detections, self.fresh_detections = self.fresh_detections or [], None

@@ -79,6 +79,7 @@ class AgentPorts:
 
     def __init__(self, node: Node, core: AgentCore, rate: float, pose_type: str, active: bool = True) -> None:
         self.node, self.core, self.active = node, core, active
+        self.gps_lost = self.alone = False  # timer mode: as last noted on /rosout
         self.probes = messages.Probes((topics.POSE, topics.DETECTIONS, topics.INBOX))
         inputs = (
             (POSE_TYPES[pose_type], topics.POSE, core.on_pose),
@@ -93,7 +94,9 @@ class AgentPorts:
         self.counts = CountsTopic(node, core.rejected)
         hardware_id = node.get_namespace().rsplit("/", 1)[-1]
         self.diagnostics = AgentDiagnostics(node.get_fully_qualified_name(), hardware_id, core)
-        self.diagnostics_topic = DiagnosticsTopic(node, lambda: self.diagnostics.report(self.active))
+        self.diagnostics_topic = DiagnosticsTopic(
+            node, lambda: self.diagnostics.report(self.active, node.get_clock().now().nanoseconds)
+        )
         # Only the handshake and the diagnostics run on the steady clock; stepping never does. The world
         # starts /clock after every node said hello, so a hello timer on sim time would never fire.
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -120,14 +123,33 @@ class AgentPorts:
         it to prove itself again: it answers at once, and rejoins with its memory."""
         if not self.probes.take(topic, msg):
             if self.active:
-                self.publish(method(msg))
+                self.publish(method(msg, self.node.get_clock().now().nanoseconds))
         elif self.core.perceived is not None and self.probes.complete:
             self.probes.reset()
             self.send_hello()
 
     def tick(self) -> None:
         if self.active:
-            self.publish(self.core.tick(self.node.get_clock().now().nanoseconds))
+            now = self.node.get_clock().now().nanoseconds
+            self.publish(self.core.tick(now))
+            self.note_failsafes(now)
+
+    def note_failsafes(self, now: int) -> None:
+        """A line on /rosout when the GPS is lost or back, and when the agent starts or stops deciding alone."""
+        lost, alone = self.core.gps_lost(now), self.core.alone(now)
+        if lost != self.gps_lost:
+            if lost:
+                age = self.core.pose_age_ns(now)
+                since = "no pose yet" if age is None else f"the newest pose is {age / 1e9:.1f} s old"
+                self.node.get_logger().error(f"GPS lost: {since}: not stepping until a fresh pose")
+            else:
+                self.node.get_logger().info("GPS back: stepping again")
+        if alone != self.alone:
+            if alone:
+                self.node.get_logger().warning("inbox silent: deciding alone")
+            else:
+                self.node.get_logger().info("inbox heard again: deciding with the fleet")
+        self.gps_lost, self.alone = lost, alone
 
     def publish(self, outputs: list[Output]) -> None:
         for out in outputs:
