@@ -17,9 +17,9 @@ from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from bob_sim.commands.scenario_args import add_scenario_options, scenario_from
 from bob_sim.engine import kernels
 from bob_sim.engine.batch import BatchSimulation
+from bob_sim.scenario.shortcuts import add_scenario_options, scenario_from
 from bob_sim.version import code_version
 
 PHASES = [

@@ -27,14 +27,12 @@ from pathlib import Path
 
 import numba
 import numpy as np
+from old_engine import old_engine  # scripts/old_engine.py: sys.path[0] is scripts/ when a script runs
 
 from bob_sim.engine.batch import BatchSimulation
 from bob_sim.engine.reference import ReferenceWorld
 from bob_sim.scenario import Scenario, load_scenario
 from bob_sim.version import code_version
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
-from old_engine import old_engine
 
 ROOT = Path(__file__).resolve().parent.parent
 C_SOURCE = ROOT / "benchmarks" / "bob_step.c"

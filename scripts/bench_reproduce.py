@@ -15,20 +15,18 @@ both costs. Writes the figures as JSON for REPORT.md's "Full-fidelity cost" sect
 import argparse
 import json
 import os
-import sys
 import tempfile
 import time
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
 
+from old_engine import old_engine  # scripts/old_engine.py: sys.path[0] is scripts/ when a script runs
+
 from bob_sim.experiments.figures import FIGURES
 from bob_sim.experiments.sweep import Task, plan, run_sweep, run_task
 from bob_sim.scenario.model import scenario_from_dict
 from bob_sim.version import code_version
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
-from old_engine import old_engine
 
 SAMPLE = [  # (experiment, one of its full-grid points)
     ("k-sweep", {"fleet.fast": 0, "targets.count": 1, "fleet.k": 14}),

@@ -11,7 +11,7 @@ import re
 import sys
 from pathlib import Path
 
-from bob_agent.node import PARAMETERS as AGENT
+from bob_agent.ros.node import PARAMETERS as AGENT
 from bob_interfaces.params import markdown_table
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -3,7 +3,7 @@
     .venv/bin/python scripts/search_motion.py --out results/search-motion/rows.jsonl
     .venv/bin/python scripts/search_motion.py --summarise results/search-motion/rows.jsonl
 
-A searching agent without an attraction point moves by v_att = omega * v_i plus repulsion (MODEL.md C.3):
+A searching agent without an attraction point moves by v_att = omega * v_i plus repulsion (docs/model.md C.3):
 at omega = 1 its last velocity carries on undamped; at omega < 1 it decays, and repulsion alone moves it.
 For each omega, replicas of 50 BoB-0 with t_mem = 0 (no memory) run `--steps` steps; over the last `--window`
 steps, every step, the rows record: the mean speed over agents (the distance actually moved, as a share of

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from bob_sim.commands.scenario_args import SHORTCUTS, overrides_from
 from bob_sim.experiments.figures.split_k import FIGURE, NAMED
 from bob_sim.experiments.statistics import BOOTSTRAP_SEED, DRAWS, Estimate, estimate
 from bob_sim.experiments.sweep import ROWS_JSONL, run_sweep
+from bob_sim.scenario.shortcuts import SHORTCUTS, overrides_from
 
 FIRST_REPLICA = 2000  # the grid uses 0.., the figure's fresh replicas 1000..: these keys are new
 PAPER = (10, 10)

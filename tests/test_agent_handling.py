@@ -1,38 +1,36 @@
-"""The agent's message handling (bob_agent.handling), without DDS: rejection per reason, the newest
-valid beacon per sender with expiry by stamp, timer mode on the clock it is given, and properties over
-arbitrary messages (never raises, never a non-finite or over-speed command)."""
+"""The agent's input handling (bob_agent.core), without DDS: rejection per reason, the newest valid beacon
+per sender with expiry by stamp, timer mode on the clock it is given, and properties over arbitrary inputs
+(never raises, never a non-finite or over-speed command)."""
 
 import math
 
 import pytest
-from geometry_msgs.msg import PoseArray, PoseStamped
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from nav_msgs.msg import Odometry
-from std_msgs.msg import Float64MultiArray
 
-from bob_agent.handling import AgentCore, Command, ModeChange, Rules
+from bob_agent.core import AgentCore, Command, ModeChange, Rules
 from bob_agent.params import AgentParams
-from bob_interfaces import messages, topics
-from bob_interfaces.beacon import Sighting, scaled_row
-from bob_interfaces.messages import BeaconRow
+from bob_interfaces import topics
+from bob_interfaces.beacon import BeaconRow, Sighting, beacon_values, scaled_row
+from bob_interfaces.steps import NS_PER_S, StepClock
 from bob_interfaces.validation import ParameterError
 
-CLOCK = messages.StepClock(1.0)
+CLOCK = StepClock(1.0)
+Pose = tuple[int, str, float, float]
+Detections = tuple[int, str, list[tuple[float, float]]]
 
 
-def pose(x: float, y: float, step: int, frame: str = topics.FRAME) -> PoseStamped:
-    msg = messages.pose_stamped(x, y, CLOCK.stamp(step))
-    msg.header.frame_id = frame
-    return msg
+def pose(x: float, y: float, step: int, frame: str = topics.FRAME) -> Pose:
+    """A pose input as the node hands it to the core: (stamp ns, frame, x, y)."""
+    return CLOCK.ns(step), frame, x, y
 
 
-def detections(points: list[tuple[float, float]], step: int) -> PoseArray:
-    return messages.pose_array(points, CLOCK.stamp(step))
+def detections(points: list[tuple[float, float]], step: int) -> Detections:
+    return CLOCK.ns(step), topics.FRAME, points
 
 
-def inbox(*rows: BeaconRow) -> Float64MultiArray:
-    return messages.beacon_rows_message([messages.beacon_values(r) for r in rows])
+def inbox(*rows: BeaconRow) -> list[float]:
+    return [v for r in rows for v in beacon_values(r)]
 
 
 def row(sender: int, step: int, x: float = 1.0, y: float = 1.0, sighting=None) -> BeaconRow:
@@ -45,7 +43,8 @@ def core(**rules) -> AgentCore:
 
 def step(agent: AgentCore, t: int, x: float = 0.0, y: float = 0.0, rows=(), seen=()) -> list:
     """One event-mode step: pose and detections of step t, then an inbox; everything the agent emitted."""
-    return agent.on_pose(pose(x, y, t)) + agent.on_detections(detections(list(seen), t)) + agent.on_inbox(inbox(*rows))
+    perceived = agent.on_pose(*pose(x, y, t)) + agent.on_detections(*detections(list(seen), t))
+    return perceived + agent.on_inbox(inbox(*rows))
 
 
 def command(outputs: list) -> Command:
@@ -81,8 +80,8 @@ def test_a_bad_beacon_row_is_counted_and_never_used(bad: BeaconRow, reason: str)
     agents = [core(beacon_max_age=3) for _ in range(3)]
     for agent in agents:
         step(agent, 4, rows=[row(3, 4, 3.0, 3.0)])
-        agent.on_pose(pose(0.0, 0.0, 5))
-        agent.on_detections(detections([], 5))
+        agent.on_pose(*pose(0.0, 0.0, 5))
+        agent.on_detections(*detections([], 5))
     with_bad, without, with_row_valid = agents
     got = command(with_bad.on_inbox(inbox(good, bad)))
     assert with_bad.rejected == {reason: 1}
@@ -107,16 +106,17 @@ def test_a_bad_beacon_row_is_counted_and_never_used(bad: BeaconRow, reason: str)
 def test_a_bad_pose_or_detection_is_counted_and_does_not_step(message, reason: str) -> None:
     agent = core()
     step(agent, 1)
-    handle = agent.on_pose if isinstance(message, PoseStamped) else agent.on_detections
-    partner = detections([], 2) if isinstance(message, PoseStamped) else pose(0.0, 0.0, 2)
-    other = agent.on_detections if isinstance(message, PoseStamped) else agent.on_pose
-    assert handle(message) + other(partner) == []
+    is_pose = len(message) == 4
+    handle = agent.on_pose if is_pose else agent.on_detections
+    partner = detections([], 2) if is_pose else pose(0.0, 0.0, 2)
+    other = agent.on_detections if is_pose else agent.on_pose
+    assert handle(*message) + other(*partner) == []
     assert agent.rejected == {reason: 1} and agent.perceived == 1
 
 
 def test_a_pose_that_overflows_through_the_unit_scale_is_non_finite() -> None:
     agent = AgentCore(AgentParams(), Rules(buoy_id=0, metres_per_unit=1e-9), seed=0)
-    assert agent.on_pose(pose(1e300, 0.0, 1)) == []
+    assert agent.on_pose(*pose(1e300, 0.0, 1)) == []
     assert agent.rejected == {"pose_non_finite": 1}
 
 
@@ -149,24 +149,6 @@ def test_beacon_inbox_pose_and_cmd_vel_are_metres_through_one_scale(metres: floa
             assert metric == unit
 
 
-def odometry(x: float, y: float, step: int, frame: str = topics.FRAME) -> Odometry:
-    msg = Odometry(child_frame_id="base_link")
-    msg.header.stamp, msg.header.frame_id = CLOCK.stamp(step), frame
-    msg.pose.pose.position.x, msg.pose.pose.position.y = x, y
-    return msg
-
-
-def test_an_odometry_pose_is_used_as_a_pose_stamped_one() -> None:
-    from_pose, from_odometry = core(), core()
-    rows = [row(1, 1, 0.5, 0.0)]
-    expected = from_pose.on_pose(pose(0.3, -0.2, 1)) + from_pose.on_detections(detections([], 1))
-    got = from_odometry.on_pose(odometry(0.3, -0.2, 1)) + from_odometry.on_detections(detections([], 1))
-    assert got == expected and got[0] == BeaconRow(0, 1, 0.3, -0.2, None, False)
-    assert from_odometry.on_inbox(inbox(*rows)) == from_pose.on_inbox(inbox(*rows))
-    assert from_odometry.on_pose(odometry(0.3, -0.2, 2, frame="odom")) == []
-    assert from_odometry.rejected == {"pose_wrong_frame": 1}
-
-
 def test_the_newest_row_per_sender_is_kept_and_expires_by_its_stamp() -> None:
     agent = core(beacon_max_age=2)
     step(agent, 1, rows=[row(1, 1, 0.5, 0.0)])
@@ -185,8 +167,8 @@ def test_a_later_inbox_of_the_same_step_decides_it_again_from_the_perceived_stat
     rows = [row(1, 2, 0.5, 0.0, sighting=(2.0, 2.0, 2)), row(2, 2, 0.0, 0.5)]
     for agent in (early, plain):
         step(agent, 1, rows=[row(1, 1, 0.4, 0.0)])
-        agent.on_pose(pose(0.1, 0.0, 2))
-        agent.on_detections(detections([], 2))
+        agent.on_pose(*pose(0.1, 0.0, 2))
+        agent.on_detections(*detections([], 2))
     first = command(early.on_inbox(inbox(row(9, 2))))  # an early, useless inbox (its row is rejected)
     again = early.on_inbox(inbox(*rows))
     assert command(again) == command(plain.on_inbox(inbox(*rows))) != first
@@ -226,14 +208,14 @@ def test_an_overflowing_command_is_replaced_by_holding_still() -> None:
 def test_inputs_before_the_first_step_and_malformed_inboxes_are_counted() -> None:
     agent = core()
     assert agent.on_inbox(inbox(row(1, 0))) == []
-    assert agent.on_inbox(Float64MultiArray(data=[1.0, 2.0])) == []
+    assert agent.on_inbox([1.0, 2.0]) == []
     assert agent.rejected == {"inbox_before_first_step": 1, "inbox_bad_shape": 1}
 
 
 def test_a_flood_of_future_stamps_is_bounded() -> None:
     agent = core()
     for t in range(1, 100):
-        agent.on_detections(detections([], 1000 + t))
+        agent.on_detections(*detections([], 1000 + t))
     assert len(agent.pending) == 16 and agent.rejected == {"detections_backlog": 99 - 16}
 
 
@@ -245,17 +227,17 @@ def test_the_buoy_must_belong_to_its_fleet() -> None:
 def test_timer_mode_steps_on_the_clock_it_is_given_only() -> None:
     agent = AgentCore(AgentParams(), Rules(buoy_id=0, timed=True, seconds_per_step=0.5), seed=0)
     assert agent.tick(10**9) == []  # no pose yet
-    agent.on_pose(messages.pose_stamped(1.0, 2.0, messages.Time(sec=1, nanosec=123)))  # stamps need not be on a step
+    agent.on_pose(NS_PER_S + 123, topics.FRAME, 1.0, 2.0)  # stamps need not be on a step
     first = agent.tick(1_700_000_000)  # 1.7 s: step 3
     assert [o.step for o in first if isinstance(o, BeaconRow | Command)] == [3, 3]
     assert agent.tick(1_900_000_000) == []  # still step 3
     later = agent.tick(5_000_000_000)
     assert command(later).step == 10
-    agent.on_pose(messages.pose_stamped(1.0, 2.0, messages.Time(sec=9, nanosec=0)))  # step 18 > clock step 10
+    agent.on_pose(9 * NS_PER_S, topics.FRAME, 1.0, 2.0)  # step 18 > clock step 10
     assert agent.rejected == {"pose_future": 1}
 
 
-# ---- properties over arbitrary messages ----
+# ---- properties over arbitrary inputs ----
 
 FLOATS = st.one_of(
     st.floats(-12.0, 12.0),
@@ -265,8 +247,8 @@ FLOATS = st.one_of(
 STEPS = st.one_of(st.integers(0, 40), st.integers(-(2**31), 2**31 - 1))
 
 
-def stamp_of(seconds: int, nanos: int | None):
-    return messages.Time(sec=seconds, nanosec=0 if nanos is None else nanos)
+def stamp_of(seconds: int, nanos: int | None) -> int:
+    return seconds * NS_PER_S + (nanos or 0)
 
 
 STAMPS = st.builds(stamp_of, STEPS, st.one_of(st.none(), st.integers(0, 999_999_999)))
@@ -274,17 +256,13 @@ FRAMES = st.sampled_from([topics.FRAME, topics.FRAME, topics.FRAME, "", "odom", 
 
 
 @st.composite
-def pose_messages(draw) -> PoseStamped:
-    msg = messages.pose_stamped(draw(FLOATS), draw(FLOATS), draw(STAMPS))
-    msg.header.frame_id = draw(FRAMES)
-    return msg
+def pose_inputs(draw) -> Pose:
+    return draw(STAMPS), draw(FRAMES), draw(FLOATS), draw(FLOATS)
 
 
 @st.composite
-def detection_messages(draw) -> PoseArray:
-    msg = messages.pose_array(draw(st.lists(st.tuples(FLOATS, FLOATS), max_size=4)), draw(STAMPS))
-    msg.header.frame_id = draw(FRAMES)
-    return msg
+def detection_inputs(draw) -> Detections:
+    return draw(STAMPS), draw(FRAMES), draw(st.lists(st.tuples(FLOATS, FLOATS), max_size=4))
 
 
 ROW_VALUES = st.lists(
@@ -295,10 +273,10 @@ ROW_VALUES = st.lists(
 
 
 @st.composite
-def inbox_messages(draw) -> Float64MultiArray:
+def inbox_inputs(draw) -> list[float]:
     rows = draw(st.lists(ROW_VALUES, max_size=6))
     data = [v for r in rows for v in r] + draw(st.lists(FLOATS, max_size=2))  # sometimes a ragged tail
-    return Float64MultiArray(data=data)
+    return data
 
 
 @st.composite
@@ -318,9 +296,9 @@ def plausible_steps(draw) -> list[tuple[str, object]]:
 
 EVENTS = st.lists(
     st.one_of(
-        st.tuples(st.just("pose"), pose_messages()),
-        st.tuples(st.just("detections"), detection_messages()),
-        st.tuples(st.just("inbox"), inbox_messages()),
+        st.tuples(st.just("pose"), pose_inputs()),
+        st.tuples(st.just("detections"), detection_inputs()),
+        st.tuples(st.just("inbox"), inbox_inputs()),
         st.tuples(st.just("tick"), st.integers(0, 2**62)),
         plausible_steps(),
         plausible_steps(),
@@ -359,12 +337,15 @@ def flatten(events) -> list[tuple[str, object]]:
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(params=PARAMS, rules=RULES, events=EVENTS, seed=st.integers(0, 2**63 - 1))
-def test_arbitrary_messages_never_raise_nor_yield_a_bad_command(params, rules, events, seed) -> None:
+def test_arbitrary_inputs_never_raise_nor_yield_a_bad_command(params, rules, events, seed) -> None:
     agent = AgentCore(params, rules, seed)
-    handlers = {"pose": agent.on_pose, "detections": agent.on_detections, "inbox": agent.on_inbox, "tick": agent.tick}
+    handlers = {
+        "pose": lambda args: agent.on_pose(*args), "detections": lambda args: agent.on_detections(*args),
+        "inbox": agent.on_inbox, "tick": agent.tick,
+    }  # fmt: skip
     limit = params.v_max * rules.metres_per_unit / rules.seconds_per_step * (1 + 1e-12)
-    for kind, message in flatten(events):
-        for out in handlers[kind](message):
+    for kind, given_input in flatten(events):
+        for out in handlers[kind](given_input):
             if isinstance(out, Command):
                 assert math.isfinite(out.vx) and math.isfinite(out.vy)
                 assert math.hypot(out.vx, out.vy) <= limit

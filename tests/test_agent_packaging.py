@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from bob_agent.node import PARAMETERS
+from bob_agent.ros.node import PARAMETERS
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = {"bob_agent": ROOT / "src" / "bob_agent", "bob_interfaces": ROOT / "interfaces" / "bob_interfaces"}
@@ -47,7 +47,7 @@ def test_the_agent_setup_installs_both_console_scripts_and_requires_nothing_from
     keywords = {k.arg: k.value for k in setup.keywords}
     assert ast.literal_eval(keywords["install_requires"]) == ["setuptools"]
     scripts = ast.literal_eval(keywords["entry_points"])["console_scripts"]
-    assert scripts == ["bob-agent = bob_agent.node:main", "bob-agent-lifecycle = bob_agent.lifecycle:main"]
+    assert scripts == ["bob-agent = bob_agent.ros.node:main", "bob-agent-lifecycle = bob_agent.ros.lifecycle:main"]
 
 
 def test_deploy_md_has_the_agent_parameter_table_derived_from_the_parameters() -> None:

@@ -1,6 +1,6 @@
-"""One agent's strategy (MODEL.md sections 2-3): perception, memory, sharing, radius, velocity.
+"""One agent's strategy (docs/model.md sections 2-3): perception, memory, sharing, radius, velocity.
 
-Every expected value is worked out by hand from MODEL.md, not copied from a run of the code.
+Every expected value is worked out by hand from docs/model.md, not copied from a run of the code.
 """
 
 import math
@@ -499,7 +499,7 @@ def test_decide_does_not_move_the_agent() -> None:
     assert (out.x, out.y) == (1.0, 2.0)
 
 
-# --- MODEL.md 9.3: the adaptive k (docs/ADAPTIVE.md) -------------------------------------------------------
+# --- docs/model.md 9.3: the adaptive k (docs/ADAPTIVE.md) -------------------------------------------------------
 
 
 def searcher(sender: int, step: int = 5, sighting: Sighting | None = None, tracking: bool = False) -> BeaconRow:

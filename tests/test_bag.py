@@ -16,10 +16,13 @@ from rosbags.rosbag2 import Reader, WriterError
 from rosbags.typesys import Stores, get_typestore
 from std_msgs.msg import Float64MultiArray
 
-from bob_interfaces import messages, topics
-from bob_sim.ros.bag import BagWriter, bag_qos
-from bob_sim.ros.orchestrator import main as fleet_main
-from bob_sim.ros.recorder import beacon_step, header_ns, modes_values, recorded_topics
+from bob_interfaces import topics
+from bob_interfaces.beacon import BeaconRow, beacon_values
+from bob_interfaces.ros import messages, qos
+from bob_interfaces.steps import StepClock
+from bob_sim.ros.fleet.orchestrator import main as fleet_main
+from bob_sim.ros.recorder.bag import BagWriter, bag_qos
+from bob_sim.ros.recorder.node import beacon_step, header_ns, modes_values, recorded_topics
 from bob_sim.version import code_version
 
 BEACON = "/bob_1/beacon"
@@ -27,12 +30,12 @@ RUN = {"seed": 7, "config": {"run": {"seed": 7}}, "version": code_version()}
 
 
 def beacon_bytes(step: int, x: float) -> bytes:
-    row = messages.BeaconRow(1, step, x, -2.5, (0.5, 0.25, step - 1), True)
-    return serialize_message(messages.beacon_rows_message([messages.beacon_values(row)]))
+    row = BeaconRow(1, step, x, -2.5, (0.5, 0.25, step - 1), True)
+    return serialize_message(messages.beacon_rows_message([beacon_values(row)]))
 
 
 def test_a_beacon_written_raw_deserialises_from_the_bag_with_its_connection_type(tmp_path: Path) -> None:
-    chosen = {BEACON: topics.contract(2, 1)[BEACON]}
+    chosen = {BEACON: qos.contract(2, 1)[BEACON]}
     bag = BagWriter(tmp_path / "bag", chosen, RUN)
     bag.write(bag.connections[BEACON], 3_000_000_000, beacon_bytes(3, 1.5))
     bag.close({"steps": 3})
@@ -40,7 +43,7 @@ def test_a_beacon_written_raw_deserialises_from_the_bag_with_its_connection_type
     with Reader(tmp_path / "bag") as reader:
         (connection,) = reader.connections
         assert (connection.topic, connection.msgtype) == (BEACON, "std_msgs/msg/Float64MultiArray")
-        assert connection.ext.offered_qos_profiles == [bag_qos(topics.STEP_QOS)]
+        assert connection.ext.offered_qos_profiles == [bag_qos(qos.STEP_QOS)]
         ((_, stamp, raw),) = list(reader.messages())
     decoded = store.deserialize_cdr(raw, connection.msgtype)
     assert stamp == 3_000_000_000
@@ -86,9 +89,9 @@ def test_a_writer_killed_outright_keeps_what_it_committed(tmp_path: Path, storag
 import os, signal, sys
 sys.path.insert(0, {str(Path(__file__).parent)!r})
 from test_bag import BEACON, RUN, beacon_bytes
-from bob_interfaces import topics
-from bob_sim.ros.bag import BagWriter
-topic = {{BEACON: topics.contract(2, 1)[BEACON]}}
+from bob_interfaces.ros import qos
+from bob_sim.ros.recorder.bag import BagWriter
+topic = {{BEACON: qos.contract(2, 1)[BEACON]}}
 bag = BagWriter(__import__("pathlib").Path({str(tmp_path / "bag")!r}), topic, RUN, {storage!r})
 for step in range(1, 16):
     bag.write(bag.connections[BEACON], step * 10**9, beacon_bytes(step, 0.0))
@@ -121,13 +124,13 @@ def test_the_recorder_reads_stamps_from_serialized_bytes_and_survives_other_shap
     modes = serialize_message(messages.modes_message(42, [0, 1, 255]))
     assert modes_values(modes, 3) == (42, 0, 1, 255)
     assert modes_values(modes, 2) is None and modes_values(modes, 30) is None
-    stamp = messages.StepClock(0.5).stamp(7)
+    stamp = messages.step_stamp(StepClock(0.5), 7)
     assert header_ns(serialize_message(messages.twist_stamped(0.1, 0.2, stamp))) == 3_500_000_000
 
 
 def test_recorded_topics_follow_the_contract_with_clock_last() -> None:
     chosen = recorded_topics(3, 2)
-    contract = topics.contract(3, 2)
+    contract = qos.contract(3, 2)
     assert all(chosen[name] == contract[name] for name in chosen)
     assert list(chosen)[-1] == topics.CLOCK
     assert "/bob_2/beacon" in chosen and "/bob_2/inbox" not in chosen and "/target_1/contacts" not in chosen

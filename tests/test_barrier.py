@@ -1,6 +1,6 @@
 """The lockstep barrier without DDS: rounds, deadlines, deaths, hellos and readmission, realtime silence."""
 
-from bob_sim.ros.barrier import Barrier, Group, Phase
+from bob_sim.ros.world_node.barrier import Barrier, Group, Phase
 
 TIMEOUT = 5.0
 

@@ -220,7 +220,7 @@ def test_the_sensors_alone_step_like_the_beacon_tables_at_the_fleet_size_of_the_
 
 @pytest.mark.parametrize("name", list(SEA))
 def test_batch_equals_reference_at_sea_step_by_step(name: str) -> None:
-    """MODEL.md section 9 options in the compiled twin (bob_sim.engine.sea), bit for bit."""
+    """docs/model.md section 9 options in the compiled twin (bob_sim.engine.sea), bit for bit."""
     preset, overrides = SEA[name]
     tracking = assert_equal_step_by_step(load_scenario(preset, {**overrides, "seed": 3, "steps": 200}), 200)
     assert tracking > 0  # the run tracked: the comparison bites

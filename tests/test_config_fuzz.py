@@ -20,12 +20,12 @@ from bob_agent.params import AgentParams
 from bob_interfaces.validation import INT64_MAX, ParameterError, one_line
 from bob_sim import cli
 from bob_sim.commands import run as run_command
-from bob_sim.commands.scenario_args import SHORTCUTS, add_scenario_options, overrides_from
 from bob_sim.experiments.grid import MAX_POINTS, parse_axis, points
-from bob_sim.ros import orchestrator
+from bob_sim.ros.fleet import orchestrator
 from bob_sim.scenario import Scenario, load_scenario
 from bob_sim.scenario.loading import default_config, read_config
 from bob_sim.scenario.model import SECTIONS, scenario_from_dict
+from bob_sim.scenario.shortcuts import SHORTCUTS, add_scenario_options, overrides_from
 
 FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 SMALL = ["--agents", "10", "--k", "3", "--arena", "8", "--steps", "300"]
@@ -111,7 +111,7 @@ def texts(draw) -> bytes:
 
 # --- what must hold of whatever is accepted or refused ----------------------------------------------------
 def assert_valid(scenario: Scenario) -> None:
-    """The declared types and the constraints of MODEL.md hold, and the record round-trips through JSON."""
+    """The declared types and the constraints of docs/model.md hold, and the record round-trips through JSON."""
     assert isinstance(scenario, Scenario) and type(scenario.name) is str
     sections = (scenario.world, scenario.fleet, scenario.agent, scenario.targets, scenario.engine, scenario.run)
     for params in sections:

@@ -1,17 +1,19 @@
 """The /diagnostics statuses without DDS: the agent's (rejections by reason, newest beacon age, last step,
 mode; WARN only while inputs are being rejected) and the world's (per node OK / STALE / ERROR, lateness)."""
 
-from bob_agent.diagnostics import AgentDiagnostics
-from bob_agent.handling import AgentCore, Rules
+from bob_agent.core import AgentCore, Rules
 from bob_agent.params import AgentParams
-from bob_interfaces import diagnostics, messages
-from bob_interfaces.messages import BeaconRow
-from bob_sim.ros.barrier import Barrier, Group, Phase
-from bob_sim.ros.settings import WorldSettings
-from bob_sim.ros.world_diagnostics import WorldDiagnostics
-from bob_sim.ros.world_record import WorldRecord
+from bob_agent.ros.diagnostics import AgentDiagnostics
+from bob_interfaces import topics
+from bob_interfaces.beacon import BeaconRow, beacon_values
+from bob_interfaces.ros import diagnostics
+from bob_interfaces.steps import StepClock
+from bob_sim.ros.world_node.barrier import Barrier, Group, Phase
+from bob_sim.ros.world_node.diagnostics import WorldDiagnostics
+from bob_sim.ros.world_node.record import WorldRecord
+from bob_sim.ros.world_node.settings import WorldSettings
 
-CLOCK = messages.StepClock(1.0)
+CLOCK = StepClock(1.0)
 
 
 def values(status) -> dict[str, str]:
@@ -26,10 +28,10 @@ def test_the_agent_reports_its_state_and_warns_while_it_rejects_inputs() -> None
     assert values(before)["last_step"] == "none" and values(before)["newest_beacon_age_steps"] == "none"
     assert values(before)["repulsion_radius_m"] == "none"
     for t in (1, 2, 3):
-        core.on_pose(messages.pose_stamped(0.0, 0.0, CLOCK.stamp(t)))
-        core.on_detections(messages.pose_array([], CLOCK.stamp(t)))
+        core.on_pose(CLOCK.ns(t), topics.FRAME, 0.0, 0.0)
+        core.on_detections(CLOCK.ns(t), topics.FRAME, [])
     rows = [BeaconRow(1, 1, 1.0, 1.0, None, False), BeaconRow(7, 3, 0.0, 0.0, None, False)]  # 7: not in the fleet
-    core.on_inbox(messages.beacon_rows_message([messages.beacon_values(r) for r in rows]))
+    core.on_inbox([v for r in rows for v in beacon_values(r)])
     [warned] = health.report(active=True)
     assert warned.level == diagnostics.WARN and "beacon_unknown_sender 1" in warned.message
     got = values(warned)
@@ -70,7 +72,7 @@ def test_the_world_reports_each_node_ok_stale_or_dead_and_its_lateness() -> None
 def test_the_agent_reports_its_repulsion_radius_in_metres() -> None:
     core = AgentCore(AgentParams(k=2), Rules(buoy_id=0, fleet_size=3, arena=10.0, metres_per_unit=250.0), seed=1)
     health = AgentDiagnostics("/bob_0/agent", "bob_0", core)
-    core.on_pose(messages.pose_stamped(0.0, 0.0, CLOCK.stamp(1)))
-    core.on_detections(messages.pose_array([], CLOCK.stamp(1)))
+    core.on_pose(CLOCK.ns(1), topics.FRAME, 0.0, 0.0)
+    core.on_detections(CLOCK.ns(1), topics.FRAME, [])
     [status] = health.report(active=True)
     assert float(values(status)["repulsion_radius_m"]) == 250.0 * core.state.radius

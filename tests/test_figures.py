@@ -49,7 +49,7 @@ BEYOND = {
     "sea": sea.SEA_STEPS,
     "sea-k": sea.SEA_STEPS,
     "adaptive": adaptive.ADAPTIVE_STEPS,
-}  # MODEL.md section 9, shorter runs
+}  # docs/model.md section 9, shorter runs
 
 
 def test_every_figure_is_a_valid_sweep_in_both_modes() -> None:

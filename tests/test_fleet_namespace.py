@@ -8,10 +8,11 @@ from pathlib import Path
 import pytest
 
 from bob_interfaces import topics
+from bob_interfaces.ros import qos
 from bob_interfaces.validation import ParameterError
-from bob_sim.ros.domain import DomainLease
-from bob_sim.ros.fleet_files import node_parameters
-from bob_sim.ros.settings import WorldSettings
+from bob_sim.ros.fleet.domain import DomainLease
+from bob_sim.ros.fleet.files import node_parameters
+from bob_sim.ros.world_node.settings import WorldSettings
 from bob_sim.scenario import load_scenario
 
 SHARED_DOMAIN = 229  # outside the automatic range 1..100, so no automatic lease takes it
@@ -34,7 +35,8 @@ def test_a_bad_namespace_is_refused_naming_the_allowed_form(bad: str) -> None:
 
 
 def test_bob_fleet_exits_2_for_a_bad_namespace_before_starting_anything(tmp_path: Path) -> None:
-    run = [sys.executable, "-m", "bob_sim.ros.orchestrator", "--namespace", "9lives", "--out", str(tmp_path / "run")]
+    fleet = [sys.executable, "-m", "bob_sim.ros.fleet.orchestrator"]
+    run = [*fleet, "--namespace", "9lives", "--out", str(tmp_path / "run")]
     done = subprocess.run(run, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2
     assert "--namespace='9lives'" in done.stderr and "not starting with a digit" in done.stderr
@@ -46,7 +48,7 @@ def test_every_fleet_wide_name_is_remapped_under_the_namespace() -> None:
     rules = topics.fleet_remaps("/fleet_a")
     assert dict(rules) == {name: f"/fleet_a{name}" for name in topics.FLEET_WIDE}
     assert {topics.CLOCK, topics.DIAGNOSTICS, topics.SWARM_MARKERS} <= set(dict(rules))
-    assert {name for name, _ in topics.contract(3, 2).items() if not name.startswith(("/bob_", "/target_"))} <= set(
+    assert {name for name, _ in qos.contract(3, 2).items() if not name.startswith(("/bob_", "/target_"))} <= set(
         topics.FLEET_WIDE
     )  # every fleet-wide name of the contract has a rule
     arguments = topics.remap_arguments("/fleet_a")

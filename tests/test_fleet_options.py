@@ -1,6 +1,6 @@
-"""bob-fleet's watching options, as parsed (bob_sim.ros.fleet_options): which processes a run starts."""
+"""bob-fleet's watching options, as parsed (bob_sim.ros.fleet.options): which processes a run starts."""
 
-from bob_sim.ros import orchestrator
+from bob_sim.ros.fleet import orchestrator
 
 
 def test_markers_repulsion_alone_starts_the_markers_process() -> None:

@@ -5,8 +5,8 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from bob_interfaces.validation import ParameterError
-from bob_sim.ros.dds_profile import discovery_port, udp_profile_xml, user_port
-from bob_sim.ros.netns import HostNetwork, subnet_for
+from bob_sim.ros.fleet.dds_profile import discovery_port, udp_profile_xml, user_port
+from bob_sim.ros.fleet.netns import HostNetwork, subnet_for
 
 NS = {"f": "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"}
 
@@ -47,7 +47,7 @@ def test_the_subnet_is_sized_from_the_fleet_and_every_host_has_its_own_address()
 
 
 def test_hosts_netns_without_root_or_with_a_view_is_refused_naming_the_option(monkeypatch, capsys) -> None:
-    from bob_sim.ros import netns, orchestrator
+    from bob_sim.ros.fleet import netns, orchestrator
 
     small = ["--agents", "2", "--k", "1", "--steps", "5", "--hosts", "netns"]
     monkeypatch.setattr(netns.os, "geteuid", lambda: 1000)

@@ -6,7 +6,8 @@ import pytest
 
 from bob_interfaces.randomness import run_key
 from bob_interfaces.validation import ParameterError
-from bob_sim.world.link import LinkLayer, RadioParams
+from bob_sim.scenario.sea import RadioParams
+from bob_sim.world.link import LinkLayer
 
 AGENTS = 12
 PLACES = [(float(i), 0.0) for i in range(AGENTS)]  # one unit apart on a line

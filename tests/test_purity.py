@@ -1,59 +1,103 @@
-"""The model is pure Python: every module outside the ROS adapters and the compiled engine imports
-neither rclpy nor numba (checked in a fresh interpreter per module), and the engine never loads rclpy.
+"""Where code may import ROS or numba is a place in the tree, checked by path:
 
-A new module counts as pure until it is listed below as a ROS adapter or as compiled-engine code.
+- ROS (rclpy, a ROS message package, launch) only inside a sub-package named `ros` of a package;
+- numba only inside bob_sim.engine (the compiled twin);
+- everything else is plain Python: it neither imports ROS or numba itself nor loads them through what it
+  imports (checked in a fresh interpreter);
+- a package that does not depend on bob_sim (its package.xml) never loads it, nor numba: so what a buoy
+  runs installs and runs without the simulator.
+The packages are found from their package.xml files, so a new package is checked without being listed.
 """
 
-import importlib
-import pkgutil
+import ast
 import subprocess
 import sys
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
 
-PACKAGES = ("bob_interfaces", "bob_agent", "bob_target", "bob_metrics", "bob_sim")
-ROS_SIDE = {
-    "bob_interfaces.counts", "bob_interfaces.messages", "bob_interfaces.ros_params", "bob_interfaces.spinning",
-    "bob_interfaces.topics", "bob_agent.handling", "bob_agent.lifecycle", "bob_agent.node", "bob_target.handling",
-    "bob_target.node", "bob_metrics.node", "bob_sim.ros.agent_host", "bob_sim.ros.bag", "bob_sim.ros.fleet_files",
-    "bob_sim.ros.orchestrator", "bob_sim.ros.recorder", "bob_sim.ros.world_node", "bob_sim.ros.fleet_inputs",
-    "bob_sim.ros.markers", "bob_sim.ros.snapshots", "bob_sim.ros.view_node", "bob_sim.viewing.replay",
-    "bob_interfaces.diagnostics", "bob_agent.diagnostics", "bob_sim.ros.world_diagnostics", "bob_sim.ros.handshake",
-}  # fmt: skip
-# The compiled twin and what runs it (commands, drawing of batch runs): numba, never rclpy.
-COMPILED = {
-    "bob_sim.engine.batch", "bob_sim.engine.compiled", "bob_sim.engine.jit_random", "bob_sim.engine.kernels",
-    "bob_sim.engine.sea", "bob_sim.cli",
-    "bob_sim.commands.run", "bob_sim.experiments.drawing",
-}  # fmt: skip
+ROOT = Path(__file__).resolve().parents[1]
+MANIFESTS = {path.parent: ElementTree.parse(path).getroot() for path in ROOT.glob("*/*/package.xml")}
+# Python packages with modules of their own (bob_bringup's is an empty marker: its launch files are data).
+PACKAGES = sorted(folder.name for folder in MANIFESTS if len(list((folder / folder.name).glob("**/*.py"))) > 1)
+FOLDERS = {folder.name: folder for folder in MANIFESTS}
+DEPENDS = {folder.name: {tag.text for tag in root} for folder, root in MANIFESTS.items()}
+WITHOUT_SIM = [name for name in PACKAGES if name != "bob_sim" and "bob_sim" not in DEPENDS[name]]
+ROS_MODULES = (
+    "rclpy", "launch", "launch_ros", "builtin_interfaces", "rosgraph_msgs", "rcl_interfaces", "rosidl_runtime_py",
+)  # fmt: skip
+WATCHED = ("rclpy", "numba", "bob_sim")
 
 
-def modules() -> list[str]:
-    names = []
+def is_ros(name: str) -> bool:
+    top = name.split(".")[0]
+    return top in ROS_MODULES or top.endswith(("_msgs", "_srvs"))
+
+
+def modules() -> dict[str, Path]:
+    """Every module of the packages' source trees, by dotted name, with its file."""
+    found = {}
     for package in PACKAGES:
-        names.append(package)
-        path = importlib.import_module(package).__path__
-        names += [info.name for info in pkgutil.walk_packages(path, package + ".")]
+        folder = FOLDERS[package]
+        for path in sorted((folder / package).glob("**/*.py")):
+            parts = path.relative_to(folder).with_suffix("").parts
+            found[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    return found
+
+
+def in_ros_place(name: str) -> bool:
+    return "ros" in name.split(".")[1:]
+
+
+def in_engine(name: str) -> bool:
+    return name == "bob_sim.engine" or name.startswith("bob_sim.engine.")
+
+
+def imported(path: Path) -> set[str]:
+    """The modules a file imports by name (absolute imports)."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names |= {alias.name for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.add(node.module)
     return names
 
 
 def loaded_by(names: list[str]) -> set[str]:
-    """Which of rclpy and numba a fresh interpreter has loaded after importing `names`."""
-    probe = f"import sys, {', '.join(names)}; print(' '.join(m for m in ('rclpy', 'numba') if m in sys.modules))"
+    """Which of rclpy, numba and bob_sim a fresh interpreter has loaded after importing `names`."""
+    probe = f"import sys, {', '.join(names)}; print(' '.join(m for m in {WATCHED!r} if m in sys.modules))"
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120, check=True)
     return set(done.stdout.split())
 
 
-def test_the_model_modules_load_neither_rclpy_nor_numba() -> None:
-    pure = [m for m in modules() if m not in ROS_SIDE | COMPILED]
-    if loaded_by(pure):  # name the culprits, one fresh interpreter each
-        assert {m: loaded_by([m]) for m in pure if loaded_by([m])} == {}
+def test_ros_is_imported_only_inside_ros_sub_packages() -> None:
+    outside = {
+        name: sorted(filter(is_ros, imported(path)))
+        for name, path in modules().items()
+        if not in_ros_place(name) and any(map(is_ros, imported(path)))
+    }
+    assert outside == {}
 
 
-def test_the_compiled_engine_never_loads_rclpy() -> None:
-    assert loaded_by(sorted(COMPILED)) == {"numba"}
+def test_numba_is_imported_only_by_the_compiled_engine() -> None:
+    outside = {name for name, path in modules().items() if not in_engine(name) and "numba" in imported(path)}
+    assert outside == set()
 
 
-def test_the_lists_name_only_modules_that_exist_and_the_core_is_among_the_pure() -> None:
-    names = set(modules())
-    assert names >= ROS_SIDE | COMPILED
-    core = {"bob_sim.world.step", "bob_sim.engine.reference", "bob_agent.buoy", "bob_target.target"}
-    assert core | {"bob_sim.ros.barrier"} <= names - ROS_SIDE - COMPILED
+def test_the_plain_modules_load_no_ros_through_their_imports() -> None:
+    plain = [name for name in modules() if not in_ros_place(name)]
+    if "rclpy" in loaded_by(plain):  # name the culprits, one fresh interpreter each
+        assert {m: "rclpy" for m in plain if "rclpy" in loaded_by([m])} == {}
+
+
+def test_the_packages_without_the_simulator_load_neither_it_nor_numba() -> None:
+    assert {"bob_interfaces", "bob_agent"} <= set(WITHOUT_SIM)
+    plain = [name for name in modules() if name.split(".")[0] in WITHOUT_SIM and not in_ros_place(name)]
+    assert loaded_by(plain) == set()
+    nodes = [name for name in modules() if name.split(".")[0] in WITHOUT_SIM and in_ros_place(name)]
+    assert loaded_by(nodes) == {"rclpy"}
+
+
+def test_the_compiled_engine_never_loads_ros() -> None:
+    engine = [name for name in modules() if in_engine(name)]
+    assert "rclpy" not in loaded_by(engine)

@@ -1,4 +1,4 @@
-"""A sea that is not ideal (MODEL.md section 9): the radio's range, loss, delay and held beacons, and
+"""A sea that is not ideal (docs/model.md section 9): the radio's range, loss, delay and held beacons, and
 noisy, missing sensors, at their edges; noise never moves a true position, coverage uses the truth."""
 
 import math
@@ -14,8 +14,9 @@ from bob_interfaces.randomness import normal_pair, run_key
 from bob_interfaces.validation import ParameterError
 from bob_sim.engine.reference import ReferenceWorld
 from bob_sim.scenario import load_scenario
-from bob_sim.world.link import LinkLayer, RadioParams
-from bob_sim.world.sensing import SensingParams, Sensors
+from bob_sim.scenario.sea import RadioParams, SensingParams
+from bob_sim.world.link import LinkLayer
+from bob_sim.world.sensing import Sensors
 from bob_sim.world.step import World
 
 KEY = run_key(5)

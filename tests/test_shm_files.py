@@ -3,7 +3,7 @@
 import os
 import time
 
-from bob_sim.ros import shm_files
+from bob_sim.ros.fleet import shm_files
 
 
 def test_only_old_empty_ports_that_no_one_holds_are_removed_with_their_mutex() -> None:

@@ -1,6 +1,6 @@
-"""The target policies `evasive`, `waypoint` and `flee` (MODEL.md section 4).
+"""The target policies `evasive`, `waypoint` and `flee` (docs/model.md section 4).
 
-Expected values are worked out by hand from MODEL.md. The arena is L = 30 (walls at +-15).
+Expected values are worked out by hand from docs/model.md. The arena is L = 30 (walls at +-15).
 """
 
 import math

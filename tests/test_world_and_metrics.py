@@ -1,4 +1,4 @@
-"""The world's step order and kinematics (MODEL.md sections 3, 5, 6): wall clamp, coverage timing,
+"""The world's step order and kinematics (docs/model.md sections 3, 5, 6): wall clamp, coverage timing,
 synchronous reads, the metrics Xi and Theta, and the counter-based random streams."""
 
 import math

@@ -19,6 +19,6 @@ setup(
     extras_require={"test": ["pytest"]},  # colcon test runs pytest on test/
     zip_safe=False,
     entry_points={
-        "console_scripts": ["bob-agent = bob_agent.node:main", "bob-agent-lifecycle = bob_agent.lifecycle:main"]
+        "console_scripts": ["bob-agent = bob_agent.ros.node:main", "bob-agent-lifecycle = bob_agent.ros.lifecycle:main"]
     },
 )

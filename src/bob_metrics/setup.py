@@ -18,5 +18,5 @@ setup(
     install_requires=["setuptools"],
     extras_require={"test": ["pytest"]},  # colcon test runs pytest on test/
     zip_safe=False,
-    entry_points={"console_scripts": ["bob-metrics = bob_metrics.node:main"]},
+    entry_points={"console_scripts": ["bob-metrics = bob_metrics.ros.node:main"]},
 )

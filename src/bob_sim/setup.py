@@ -25,11 +25,11 @@ setup(
     entry_points={
         "console_scripts": [
             "bob-sim = bob_sim.cli:main",
-            "bob-fleet = bob_sim.ros.orchestrator:main",
-            "bob-world = bob_sim.ros.world_node:main",
-            "bob-agent-host = bob_sim.ros.agent_host:main",
-            "bob-markers = bob_sim.ros.markers:main",
-            "bob-view = bob_sim.ros.view_node:main",
+            "bob-fleet = bob_sim.ros.fleet.orchestrator:main",
+            "bob-world = bob_sim.ros.world_node.node:main",
+            "bob-agent-host = bob_sim.ros.fleet.agent_host:main",
+            "bob-markers = bob_sim.ros.viewers.markers:main",
+            "bob-view = bob_sim.ros.viewers.view:main",
         ]
     },
 )

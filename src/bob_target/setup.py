@@ -18,5 +18,5 @@ setup(
     install_requires=["setuptools"],
     extras_require={"test": ["pytest"]},  # colcon test runs pytest on test/
     zip_safe=False,
-    entry_points={"console_scripts": ["bob-target = bob_target.node:main"]},
+    entry_points={"console_scripts": ["bob-target = bob_target.ros.node:main"]},
 )

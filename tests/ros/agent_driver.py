@@ -1,5 +1,5 @@
 """Driving one agent node against tests/ros/scripted_buoy.py, and replaying what it was sent into the
-pure handling (bob_agent.handling) to know what it should have published."""
+pure handling (bob_agent.core) to know what it should have published."""
 
 import json
 import os
@@ -10,12 +10,13 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from conftest import PY
-from std_msgs.msg import Float64MultiArray
 
-from bob_agent.handling import AgentCore, Command, Rules
+from bob_agent.core import AgentCore, Command, Rules
 from bob_agent.params import AgentParams
-from bob_interfaces import messages
-from bob_sim.ros.domain import DomainLease, fleet_environment
+from bob_interfaces import topics
+from bob_interfaces.beacon import BeaconRow, beacon_values
+from bob_interfaces.steps import NS_PER_S, StepClock
+from bob_sim.ros.fleet.domain import DomainLease, fleet_environment
 
 SCRIPT = Path(__file__).parent / "scripted_buoy.py"
 AGENT_PARAMS = {"k": 2, "seed": 11, "fleet_size": 3, "arena": 10.0, "use_sim_time": True}
@@ -69,17 +70,17 @@ def replay(inputs: list[dict], params: dict, timed: bool = False) -> tuple[list[
     strategy = {k: v for k, v in params.items() if k in AgentParams.__dataclass_fields__}
     rules = Rules(buoy_id=0, fleet_size=params["fleet_size"], arena=params["arena"], timed=timed)
     core = AgentCore(AgentParams(**strategy), rules, params["seed"])
-    clock = messages.StepClock(1.0)
+    clock = StepClock(1.0)
     outputs = []
     for event in inputs:
         if event["kind"] == "pose":
-            outputs += core.on_pose(messages.pose_stamped(event["x"], event["y"], clock.stamp(event["step"])))
+            outputs += core.on_pose(clock.ns(event["step"]), topics.FRAME, event["x"], event["y"])
         elif event["kind"] == "detections":
             points = [tuple(p) for p in event["points"]]
-            outputs += core.on_detections(messages.pose_array(points, clock.stamp(event["step"])))
+            outputs += core.on_detections(clock.ns(event["step"]), topics.FRAME, points)
         else:
-            outputs += core.on_inbox(Float64MultiArray(data=[v for row in event["rows"] for v in row]))
-    beacons = [messages.beacon_values(o) for o in outputs if isinstance(o, messages.BeaconRow)]
+            outputs += core.on_inbox([v for row in event["rows"] for v in row])
+    beacons = [beacon_values(o) for o in outputs if isinstance(o, BeaconRow)]
     return beacons, [o for o in outputs if isinstance(o, Command)]
 
 
@@ -88,6 +89,6 @@ def check_event_run(report: dict, steps: int, params: dict) -> None:
     beacons, commands = replay(report["inputs"], params)
     assert [b for b in report["beacons"] if b[1] != 0] == beacons  # less the step-0 readiness hellos
     got = [(c["ns"], c["vx"], c["vy"]) for c in report["commands"] if c["ns"] != 0]  # and their commands
-    assert got == [(c.step * messages.NS_PER_S, c.vx, c.vy) for c in commands]
+    assert got == [(c.step * NS_PER_S, c.vx, c.vy) for c in commands]
     assert len(commands) == steps and sum(c.vx != 0.0 for c in commands) > steps // 2
     assert report["rejected"] == {"beacon_unknown_sender": steps}

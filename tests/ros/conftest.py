@@ -24,7 +24,7 @@ def pytest_collection_modifyitems(items) -> None:
 
 
 def fleet_command(*args: str) -> list[str]:
-    return [PY, "-m", "bob_sim.ros.orchestrator", *args]
+    return [PY, "-m", "bob_sim.ros.fleet.orchestrator", *args]
 
 
 def logs_of(run_dir: Path) -> str:
@@ -92,10 +92,10 @@ def batch_result(overrides: dict) -> BatchSimulation:
 
 def run_fleet_as(fleet_class: type, argv: list[str], **kwargs) -> tuple[int, object]:
     """Run a FleetRun subclass in this process with bob-fleet's options; (status, run)."""
-    from bob_sim.ros import fleet_options, orchestrator
+    from bob_sim.ros.fleet import options, orchestrator
 
     args = orchestrator.build_parser().parse_args(argv)
-    fleet_options.check_options(args)
+    options.check_options(args)
     lease = orchestrator.DomainLease()
     try:
         scenario = orchestrator.scenario_from(args)

@@ -7,8 +7,9 @@ nothing there: the signature of the deaf nodes that matched endpoints alone let 
 
 import sys
 
-from bob_agent.node import AgentNode
-from bob_interfaces import spinning, topics
+from bob_agent.ros.node import AgentNode
+from bob_interfaces import topics
+from bob_interfaces.ros import spinning
 
 
 def deaf() -> list[AgentNode]:

@@ -8,7 +8,8 @@ from geometry_msgs.msg import PoseStamped, TwistStamped
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64MultiArray
 
-from bob_interfaces import messages
+from bob_interfaces.ros import messages
+from bob_interfaces.steps import StepClock
 
 
 def main() -> None:
@@ -26,8 +27,8 @@ def main() -> None:
         beacon.publish(Float64MultiArray(data=[1.0, 2.0, 3.0]))  # bad shape
         beacon.publish(Float64MultiArray(data=[0.0, 5.0, math.nan, *good[3:]]))  # non-finite
         beacon.publish(Float64MultiArray(data=[3.0, *good[1:]]))  # another buoy's id on bob_0's topic
-        cmd.publish(messages.twist_stamped(math.inf, 0.0, messages.StepClock(1.0).stamp(7)))
-        pose.publish(messages.pose_stamped(math.nan, 1.0, messages.StepClock(1.0).stamp(7)))
+        cmd.publish(messages.twist_stamped(math.inf, 0.0, messages.step_stamp(StepClock(1.0), 7)))
+        pose.publish(messages.pose_stamped(math.nan, 1.0, messages.step_stamp(StepClock(1.0), 7)))
         rclpy.spin_once(node, timeout_sec=0.1)
     time.sleep(0.5)
     node.destroy_node()

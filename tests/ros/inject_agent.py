@@ -9,7 +9,9 @@ import rclpy
 from geometry_msgs.msg import PoseArray, PoseStamped
 from std_msgs.msg import Float64MultiArray
 
-from bob_interfaces import messages, topics
+from bob_interfaces.beacon import BeaconRow, beacon_values
+from bob_interfaces.ros import messages, qos
+from bob_interfaces.steps import StepClock
 
 COPIES = 3
 
@@ -17,20 +19,20 @@ COPIES = 3
 def main() -> None:
     rclpy.init()
     node = rclpy.create_node("agent_injector")
-    qos = topics.STEP_QOS
-    inbox = node.create_publisher(Float64MultiArray, "/bob_1/inbox", qos)
-    pose = node.create_publisher(PoseStamped, "/bob_1/pose", qos)
-    detections = node.create_publisher(PoseArray, "/bob_1/detections", qos)
+    profile = qos.STEP_QOS
+    inbox = node.create_publisher(Float64MultiArray, "/bob_1/inbox", profile)
+    pose = node.create_publisher(PoseStamped, "/bob_1/pose", profile)
+    detections = node.create_publisher(PoseArray, "/bob_1/detections", profile)
     deadline = time.monotonic() + 30
     while time.monotonic() < deadline and not all(p.get_subscription_count() for p in (inbox, pose, detections)):
         rclpy.spin_once(node, timeout_sec=0.1)
-    stamp = messages.StepClock(1.0).stamp(3)
+    stamp = messages.step_stamp(StepClock(1.0), 3)
     rows = [
-        messages.BeaconRow(9, 1, 0.0, 0.0, None, False),  # not in the fleet
-        messages.BeaconRow(2, 10**9, 0.0, 0.0, None, False),  # from the future
-        messages.BeaconRow(1, 1, 0.0, 0.0, None, False),  # its own id
+        BeaconRow(9, 1, 0.0, 0.0, None, False),  # not in the fleet
+        BeaconRow(2, 10**9, 0.0, 0.0, None, False),  # from the future
+        BeaconRow(1, 1, 0.0, 0.0, None, False),  # its own id
     ]
-    values = [messages.beacon_values(r) for r in rows] + [[0.0, 1.0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]]
+    values = [beacon_values(r) for r in rows] + [[0.0, 1.0, math.nan, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]]
     wrong_frame = messages.pose_stamped(0.0, 0.0, stamp)
     wrong_frame.header.frame_id = "odom"
     for _ in range(COPIES):

@@ -15,7 +15,7 @@ import time
 import rclpy
 from rclpy.qos import QoSProfile
 
-from bob_interfaces import topics
+from bob_interfaces.ros import qos
 
 DEADLINE_S = 30.0
 
@@ -40,7 +40,7 @@ def as_plain(value: object) -> object:
 def main() -> None:
     rclpy.init()
     node = rclpy.create_node("probe")
-    expected = topics.contract(3, 1)
+    expected = qos.contract(3, 1)
     deadline = time.monotonic() + DEADLINE_S
     seen: dict[str, list[str]] = {}
     while time.monotonic() < deadline:
@@ -69,12 +69,12 @@ def main() -> None:
     received: dict[str, object] = {}
     for name in sys.argv[1:]:
         infos = node.get_publishers_info_by_topic(name)
-        qos = QoSProfile(depth=10)
+        profile = QoSProfile(depth=10)
         if infos:
-            qos.reliability = infos[0].qos_profile.reliability
-            qos.durability = infos[0].qos_profile.durability
+            profile.reliability = infos[0].qos_profile.reliability
+            profile.durability = infos[0].qos_profile.durability
         kind = message_type(seen[name][0])
-        node.create_subscription(kind, name, lambda msg, n=name: received.setdefault(n, msg), qos)
+        node.create_subscription(kind, name, lambda msg, n=name: received.setdefault(n, msg), profile)
     while time.monotonic() < deadline + DEADLINE_S and len(received) < len(sys.argv[1:]):
         rclpy.spin_once(node, timeout_sec=0.2)
     report["messages"] = {name: as_plain(msg) for name, msg in received.items()}

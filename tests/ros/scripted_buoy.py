@@ -11,7 +11,7 @@ the agent publishes, and prints it as JSON. Runs in the domain and transport of 
 
 Each inbox holds rows of buoys 1 and 2 (of a 3-buoy fleet) at most 2 steps old, some with a sighting,
 and one row of buoy 9, which is not in the fleet. `inputs` in the report lists every message sent, so a
-test can replay them into bob_agent.handling.AgentCore and compare the commands bit for bit.
+test can replay them into bob_agent.core.AgentCore and compare the commands bit for bit.
 """
 
 import argparse
@@ -21,6 +21,7 @@ import sys
 import time
 
 import rclpy
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
@@ -29,7 +30,10 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64MultiArray, String, UInt8
 
-from bob_interfaces import messages, topics
+from bob_interfaces import topics
+from bob_interfaces.beacon import BeaconRow, beacon_values
+from bob_interfaces.ros import messages, qos
+from bob_interfaces.steps import NS_PER_S, StepClock
 
 WAIT_S = 30.0
 NS = "/bob_0"
@@ -39,14 +43,14 @@ def own_position(step: int) -> tuple[float, float]:
     return 0.3 * math.cos(step / 3.0), 0.3 * math.sin(step / 5.0)
 
 
-def inbox_rows(step: int) -> list[messages.BeaconRow]:
+def inbox_rows(step: int) -> list[BeaconRow]:
     """Buoys 1 and 2 near the agent (delayed by step % 3), buoy 2 reporting a sighting; buoy 9 unknown."""
     rows = []
     for sender in (1, 2):
         sent = max(step - (step + sender) % 3, 0)
         sighting = (2.0, -1.5, max(sent - 1, 0)) if sender == 2 and step % 4 == 0 else None
-        rows.append(messages.BeaconRow(sender, sent, 0.6 * sender - 0.9, 0.4 - 0.3 * sender, sighting, False))
-    rows.append(messages.BeaconRow(9, step, 0.1, 0.1, None, False))
+        rows.append(BeaconRow(sender, sent, 0.6 * sender - 0.9, 0.4 - 0.3 * sender, sighting, False))
+    rows.append(BeaconRow(9, step, 0.1, 0.1, None, False))
     return rows
 
 
@@ -59,17 +63,17 @@ def odometry(pose: PoseStamped) -> Odometry:
 class Buoy:
     def __init__(self, ns: str = NS, reliability: str = "reliable", pose_type: str = "pose_stamped") -> None:
         self.node = rclpy.create_node("scripted_buoy")
-        qos = topics.STEP_QOS
+        profile = qos.STEP_QOS
         sensor_qos = QoSProfile(
             history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy[reliability.upper()],
             durability=DurabilityPolicy.VOLATILE,
         )  # fmt: skip
         self.odometry = pose_type == "odometry"
         pose_kind = Odometry if self.odometry else PoseStamped
-        self.clock_pub = self.node.create_publisher(Clock, topics.CLOCK, qos)
+        self.clock_pub = self.node.create_publisher(Clock, topics.CLOCK, profile)
         self.pose_pub = self.node.create_publisher(pose_kind, f"{ns}/{topics.POSE}", sensor_qos)
         self.detections_pub = self.node.create_publisher(PoseArray, f"{ns}/{topics.DETECTIONS}", sensor_qos)
-        self.inbox_pub = self.node.create_publisher(Float64MultiArray, f"{ns}/{topics.INBOX}", qos)
+        self.inbox_pub = self.node.create_publisher(Float64MultiArray, f"{ns}/{topics.INBOX}", profile)
         self.beacons: list[list[float]] = []
         self.commands: list[dict] = []
         self.modes: list[int] = []
@@ -77,14 +81,14 @@ class Buoy:
         self.clock_ns = -1  # the latest /clock published
         self.inputs: list[dict] = []
         sub = self.node.create_subscription
-        sub(Float64MultiArray, f"{ns}/{topics.BEACON}", lambda m: self.beacons.append(list(m.data)), qos)
-        sub(TwistStamped, f"{ns}/{topics.CMD_VEL}", self.on_cmd, qos)
-        sub(UInt8, f"{ns}/{topics.MODE}", lambda m: self.modes.append(m.data), topics.LATCHED_QOS)
-        sub(String, f"{ns}/{topics.REJECTED}", self.on_rejected, topics.LATCHED_QOS)
-        self.step_clock = messages.StepClock(1.0)
+        sub(Float64MultiArray, f"{ns}/{topics.BEACON}", lambda m: self.beacons.append(list(m.data)), profile)
+        sub(TwistStamped, f"{ns}/{topics.CMD_VEL}", self.on_cmd, profile)
+        sub(UInt8, f"{ns}/{topics.MODE}", lambda m: self.modes.append(m.data), qos.LATCHED_QOS)
+        sub(String, f"{ns}/{topics.REJECTED}", self.on_rejected, qos.LATCHED_QOS)
+        self.step_clock = StepClock(1.0)
 
     def on_cmd(self, msg: TwistStamped) -> None:
-        ns = msg.header.stamp.sec * messages.NS_PER_S + msg.header.stamp.nanosec
+        ns = msg.header.stamp.sec * NS_PER_S + msg.header.stamp.nanosec
         self.commands.append({"ns": ns, "vx": msg.twist.linear.x, "vy": msg.twist.linear.y, "clock": self.clock_ns})
 
     def on_rejected(self, msg: String) -> None:
@@ -111,7 +115,7 @@ class Buoy:
     def prove_inputs(self) -> None:
         """The world's start-up round trip: probes on the three inputs until the agent's hello (a step-0
         beacon) shows that it hears each (a first best-effort message sent on matching alone may be lost)."""
-        stamp = self.step_clock.stamp(0)
+        stamp = messages.step_stamp(self.step_clock, 0)
 
         def answered() -> bool:
             pose = messages.pose_stamped(0.0, 0.0, stamp)
@@ -126,10 +130,10 @@ class Buoy:
 
     def publish_clock(self, ns: int) -> None:
         self.clock_ns = ns
-        self.clock_pub.publish(Clock(clock=messages.Time(sec=ns // messages.NS_PER_S, nanosec=ns % messages.NS_PER_S)))
+        self.clock_pub.publish(Clock(clock=Time(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)))
 
     def send_inputs(self, step: int, seen: list[tuple[float, float]]) -> None:
-        stamp = self.step_clock.stamp(step)
+        stamp = messages.step_stamp(self.step_clock, step)
         x, y = own_position(step)
         pose = messages.pose_stamped(x, y, stamp)
         self.pose_pub.publish(odometry(pose) if self.odometry else pose)
@@ -141,8 +145,8 @@ class Buoy:
 
     def send_inbox(self, step: int) -> None:
         rows = inbox_rows(step)
-        self.inbox_pub.publish(messages.beacon_rows_message([messages.beacon_values(r) for r in rows]))
-        self.inputs.append({"kind": "inbox", "rows": [messages.beacon_values(r) for r in rows]})
+        self.inbox_pub.publish(messages.beacon_rows_message([beacon_values(r) for r in rows]))
+        self.inputs.append({"kind": "inbox", "rows": [beacon_values(r) for r in rows]})
 
     def event_step(self, step: int) -> None:
         """One event-mode step: inputs, the agent's beacon, the inbox, the agent's command."""
@@ -150,7 +154,7 @@ class Buoy:
         if not self.spin_until(lambda: any(b[1] == step for b in self.beacons)):  # not a step-0 hello
             raise SystemExit(f"no beacon for step {step}")
         self.send_inbox(step)
-        if not self.spin_until(lambda: any(c["ns"] == step * messages.NS_PER_S for c in self.commands)):
+        if not self.spin_until(lambda: any(c["ns"] == step * NS_PER_S for c in self.commands)):
             raise SystemExit(f"no cmd_vel for step {step}")
 
     def report(self, **extra: object) -> None:
@@ -164,7 +168,7 @@ def run_event(buoy: Buoy, base: int, steps: int, clock: bool) -> None:
     buoy.prove_inputs()
     for step in range(base, base + steps):
         if clock:
-            buoy.publish_clock(step * messages.NS_PER_S)
+            buoy.publish_clock(step * NS_PER_S)
         buoy.event_step(step)
     buoy.report()
 
@@ -176,7 +180,7 @@ def run_timer(buoy: Buoy, base: int) -> None:
     schedule = [(0.3, range(base, base + 6)), (0.05, range(base + 6, base + 26))]
     for name, (spacing, steps) in zip(("slow", "fast"), schedule, strict=True):
         for step in steps:
-            buoy.publish_clock(step * messages.NS_PER_S)
+            buoy.publish_clock(step * NS_PER_S)
             buoy.send_inputs(step, [])
             buoy.spin_for(spacing)
         phases[name] = len(buoy.commands)

@@ -23,7 +23,7 @@ def test_the_agent_steps_on_a_sensor_drivers_inputs(domain, reliability: str, po
     """The agent's defaults match a BEST_EFFORT driver; with pose_type odometry it takes an Odometry pose.
     Either way it publishes exactly what the pure handling gives for the same positions."""
     params = {**AGENT_PARAMS, "pose_type": pose_type}
-    agent = start([PY, "-m", "bob_agent.node", *ros_args("/bob_0", params)], domain)
+    agent = start([PY, "-m", "bob_agent.ros.node", *ros_args("/bob_0", params)], domain)
     report = drive(domain, "event", "--steps", "8", "--reliability", reliability, "--pose-type", pose_type,
                    agents=[agent])  # fmt: skip
     check_event_run(report, 8, AGENT_PARAMS)
@@ -36,7 +36,7 @@ def test_a_params_file_sets_the_qos_of_the_agents_inputs(domain, tmp_path: Path)
     overrides = {"/bob_0/pose": {"subscription": {"reliability": "reliable", "depth": 5}}}
     params_file.write_text(yaml.safe_dump({"/bob_0/agent": {"ros__parameters": {"qos_overrides": overrides}}}))
     args = [*ros_args("/bob_0", AGENT_PARAMS), "--params-file", str(params_file)]
-    agent = start([PY, "-m", "bob_agent.node", *args], domain)
+    agent = start([PY, "-m", "bob_agent.ros.node", *args], domain)
     try:
         done = subprocess.run([PY, str(SCRIPT), "qos", "--reliability", "best_effort"], env=domain,
                               capture_output=True, text=True, timeout=120)  # fmt: skip
@@ -50,7 +50,7 @@ def test_a_params_file_sets_the_qos_of_the_agents_inputs(domain, tmp_path: Path)
 
 def test_a_bad_qos_override_stops_the_agent_naming_it(domain) -> None:
     override = "qos_overrides./bob_0/detections.subscription.reliability:=sometimes"
-    done = subprocess.run([PY, "-m", "bob_agent.node", *ros_args("/bob_0", AGENT_PARAMS), "-p", override],
+    done = subprocess.run([PY, "-m", "bob_agent.ros.node", *ros_args("/bob_0", AGENT_PARAMS), "-p", override],
                           env=domain, capture_output=True, text=True, timeout=60)  # fmt: skip
     assert done.returncode == 2, done.stderr[-2000:]
     assert "parameter rejected: qos_overrides./bob_0/detections.subscription" in done.stderr

@@ -10,7 +10,7 @@ import pytest
 from conftest import batch_result, run_fleet
 from ros2cli import Daemon, cli_env, command, poll, ros2, stop_launch
 
-from bob_sim.ros.domain import DomainLease
+from bob_sim.ros.fleet.domain import DomainLease
 
 OPTIONS = {"agents": "5", "k": "2", "steps": "150", "seed": "4", "arena": "8", "targets": "2"}
 

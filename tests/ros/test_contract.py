@@ -9,6 +9,7 @@ import pytest
 from conftest import PY, domain_env, start_fleet, wait_for_json
 
 from bob_interfaces import topics
+from bob_interfaces.ros import qos
 
 PROBE = Path(__file__).parent / "probe.py"
 ECHOED = [
@@ -32,14 +33,14 @@ def test_three_buoy_fleet_matches_the_topic_contract(tmp_path: Path) -> None:
         fleet.communicate(timeout=60)
     assert probe.returncode == 0, probe.stderr[-2000:]
     report = json.loads(probe.stdout)
-    expected = topics.contract(3, 1)
-    for name, (kind, qos) in expected.items():
+    expected = qos.contract(3, 1)
+    for name, (kind, profile) in expected.items():
         assert report["topics"].get(name) == [kind], name
         publishers = report["qos"][name]
         assert publishers, f"{name} has no publisher"
         for publisher in publishers:
-            assert publisher["reliability"] == qos.reliability.name, name
-            assert publisher["durability"] == qos.durability.name, name
+            assert publisher["reliability"] == profile.reliability.name, name
+            assert publisher["durability"] == profile.durability.name, name
     fleet_topics = {n for n in report["topics"] if n not in ("/rosout", "/parameter_events")}
     assert fleet_topics == set(expected)
     assert {p["node"] for p in report["qos"]["/bob_1/beacon"]} == {"/bob_1/agent"}

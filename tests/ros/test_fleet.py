@@ -14,7 +14,7 @@ import pytest
 from conftest import PY, batch_result, domain_env, kill_mid_run, process_gone, run_fleet, start_fleet, wait_for_json
 
 from bob_sim.engine.batch import BatchSimulation
-from bob_sim.ros import orchestrator, processes
+from bob_sim.ros.fleet import orchestrator, processes
 from bob_sim.scenario import load_scenario
 
 MIXED = ["--agents", "16", "--fast", "5", "--k", "4", "--k-fast", "3", "--targets", "2", "--arena", "10"]

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from conftest import batch_result, process_gone, run_fleet, start_fleet, wait_for_json
 
-from bob_sim.ros import netns
+from bob_sim.ros.fleet import netns
 
 pytestmark = pytest.mark.skipif(
     os.geteuid() != 0 or shutil.which("ip") is None,

@@ -17,7 +17,7 @@ def test_values_wait_for_the_named_reader(value_reader: str) -> None:
     """Held for `late_reader`, all 3 steps' values reach it, in order; without it they were lost to it."""
     with leased_domain() as env:
         params = {**PARAMS, "value_reader": value_reader} if value_reader else PARAMS
-        metrics = start([PY, "-m", "bob_metrics.node", *ros_args("/", params)], env)
+        metrics = start([PY, "-m", "bob_metrics.ros.node", *ros_args("/", params)], env)
         try:
             done = subprocess.run([PY, str(READER)], env=env, capture_output=True, text=True, timeout=120)
         finally:

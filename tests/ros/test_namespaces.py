@@ -9,7 +9,8 @@ from conftest import batch_result, start_fleet, wait_for_json
 from ros2cli import Daemon, cli_env, poll
 
 from bob_interfaces import topics
-from bob_sim.ros.domain import DomainLease
+from bob_interfaces.ros import qos
+from bob_sim.ros.fleet.domain import DomainLease
 from bob_sim.viewing.replay import read_recording
 
 COMMON = ["--agents", "4", "--k", "2", "--arena", "8", "--steps", "300"]
@@ -73,7 +74,7 @@ def test_every_topic_and_node_of_a_namespaced_fleet_is_under_its_namespace(tmp_p
     try:
         info = wait_for_json(run_dir / "fleet.json")
         user = cli_env(info["domain_id"], tmp_path)
-        want = {ns + name for name in topics.contract(agents, 1)} | {ns + topics.SWARM_MARKERS}
+        want = {ns + name for name in qos.contract(agents, 1)} | {ns + topics.SWARM_MARKERS}
         nodes = {f"{ns}/world", f"{ns}/metrics", f"{ns}/markers", f"{ns}/target_0/target"}
         nodes |= {f"{ns}/bob_{i}/agent" for i in range(agents)}
         with Daemon(user):

@@ -10,19 +10,19 @@ from conftest import PY, fleet_command
 @pytest.mark.parametrize(
     ("module", "override", "named"),
     [
-        ("bob_agent.node", "k:=0", "k"),
-        ("bob_agent.node", "v_max:=-1.0", "v_max"),
-        ("bob_agent.node", "speed_rule:=fast", "speed_rule"),
-        ("bob_agent.node", "r_max:=1.0", "r_max"),
-        ("bob_agent.node", "pose_type:=gps", "pose_type='gps': one of pose_stamped, odometry"),
-        ("bob_target.node", "policy:=hide", "policy"),
-        ("bob_target.node", "arena:=-3.0", "arena"),
-        ("bob_sim.ros.world_node", "mode:=bogus", "mode"),
-        ("bob_metrics.node", "targets:=0", "targets"),
+        ("bob_agent.ros.node", "k:=0", "k"),
+        ("bob_agent.ros.node", "v_max:=-1.0", "v_max"),
+        ("bob_agent.ros.node", "speed_rule:=fast", "speed_rule"),
+        ("bob_agent.ros.node", "r_max:=1.0", "r_max"),
+        ("bob_agent.ros.node", "pose_type:=gps", "pose_type='gps': one of pose_stamped, odometry"),
+        ("bob_target.ros.node", "policy:=hide", "policy"),
+        ("bob_target.ros.node", "arena:=-3.0", "arena"),
+        ("bob_sim.ros.world_node.node", "mode:=bogus", "mode"),
+        ("bob_metrics.ros.node", "targets:=0", "targets"),
     ],
 )
 def test_a_node_rejects_a_bad_parameter(module: str, override: str, named: str) -> None:
-    extra = ["-r", "__ns:=/bob_0"] if module == "bob_agent.node" else []
+    extra = ["-r", "__ns:=/bob_0"] if module == "bob_agent.ros.node" else []
     done = subprocess.run(
         [PY, "-m", module, "--ros-args", *extra, "-p", override], capture_output=True, text=True, timeout=60
     )
@@ -54,7 +54,7 @@ def test_the_orchestrator_rejects_bad_options_before_starting_anything(tmp_path,
 
 def test_the_agent_node_runs_alone_and_takes_its_id_from_the_namespace() -> None:
     code = (
-        "import rclpy; from bob_interfaces import spinning; from bob_agent.node import AgentNode;"
+        "import rclpy; from bob_interfaces import spinning; from bob_agent.ros.node import AgentNode;"
         "spinning.init(['x', '--ros-args', '-r', '__ns:=/fleet_a/bob_7']); n = AgentNode();"
         "print(n.buoy_id, n.params.k);"
         "n.destroy_node(); rclpy.try_shutdown()"

@@ -1,4 +1,4 @@
-"""A lockstep fleet equals the batch engine, bit for bit, with every option of MODEL.md sections 3-4 and 9
+"""A lockstep fleet equals the batch engine, bit for bit, with every option of docs/model.md sections 3-4 and 9
 at a non-default value at least once: speed rule, the three target policies, the strict counter,
 waypoint free motion, k_fast, J = 3, a mixed fleet; the radio's range, loss, delay and held beacons,
 noisy and missing sensing, the adaptive k running in the agent nodes, and the split-k options (k_repulsion,
@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from conftest import run_fleet
 
-from bob_sim.commands.scenario_args import overrides_from
 from bob_sim.engine.batch import BatchSimulation
-from bob_sim.ros import orchestrator
+from bob_sim.ros.fleet import orchestrator
 from bob_sim.scenario import load_scenario
+from bob_sim.scenario.shortcuts import overrides_from
 
 STEPS = 150
 FLEETS = {

@@ -18,9 +18,9 @@ from rosbags.typesys import Stores, get_typestore
 
 from bob_interfaces import topics
 from bob_metrics.metrics import TrackingMetrics
-from bob_sim.ros import orchestrator
-from bob_sim.ros.bag import bag_qos
-from bob_sim.ros.recorder import recorded_topics
+from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.recorder.bag import bag_qos
+from bob_sim.ros.recorder.node import recorded_topics
 
 AGENTS, TARGETS, STEPS = 5, 2, 200
 SMALL = ["--agents", str(AGENTS), "--k", "2", "--targets", str(TARGETS), "--arena", "8", "--record"]

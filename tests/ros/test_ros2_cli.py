@@ -35,8 +35,8 @@ def fleet(tmp_path_factory):
         env = domain_env(info["domain_id"])
         scenario = ["-p", f"scenario_file:={run_dir / 'scenario.yaml'}"]
         for module, ros_args in (
-            ("bob_sim.ros.markers", [*scenario, "-p", "repulsion:=1"]),
-            ("bob_agent.lifecycle", ["-r", f"__ns:={SPARE}", "-p", "buoy_id:=7", "-p", "k:=3"]),
+            ("bob_sim.ros.viewers.markers", [*scenario, "-p", "repulsion:=1"]),
+            ("bob_agent.ros.lifecycle", ["-r", f"__ns:={SPARE}", "-p", "buoy_id:=7", "-p", "k:=3"]),
         ):
             quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "start_new_session": True}
             extra.append(subprocess.Popen([sys.executable, "-m", module, "--ros-args", *ros_args], env=env, **quiet))

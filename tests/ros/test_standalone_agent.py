@@ -48,8 +48,8 @@ def venv(tmp_path_factory) -> Path:
 
 def test_the_installed_agent_has_no_bob_sim_and_declares_what_it_needs(venv: Path) -> None:
     probe = (
-        "import importlib.metadata as m, importlib.util as u, bob_agent.node, bob_agent.lifecycle;"
-        "print(u.find_spec('bob_sim')); print(bob_agent.node.__file__);"
+        "import importlib.metadata as m, importlib.util as u, bob_agent.ros.node, bob_agent.ros.lifecycle;"
+        "print(u.find_spec('bob_sim')); print(bob_agent.ros.node.__file__);"
         "print(sorted(m.requires('bob_agent') or []), sorted(m.requires('bob_interfaces') or []))"
     )
     done = run([str(venv / "bin" / "python"), "-c", probe], "importing the installed agent")

@@ -9,8 +9,8 @@ from pathlib import Path
 
 from conftest import PY, process_gone, run_fleet, run_fleet_as, start_fleet, wait_for_json
 
-from bob_sim.ros import orchestrator, processes, shm_files
-from bob_sim.ros.dds_profile import profile_xml
+from bob_sim.ros.fleet import orchestrator, processes, shm_files
+from bob_sim.ros.fleet.dds_profile import profile_xml
 
 SMALL = ["--agents", "3", "--k", "2", "--arena", "8"]
 

@@ -15,7 +15,7 @@ from rosbags.typesys import Stores, get_typestore
 from view_checks import changed_pixels, drawn_buoys, frozen
 
 from bob_interfaces import events, topics
-from bob_sim.ros import orchestrator
+from bob_sim.ros.fleet import orchestrator
 
 AGENTS = 8
 

@@ -1,1 +1,2 @@
-"""The BoB topic contract (names, QoS, message conversions) and the shared counter-based random streams."""
+"""The BoB contract: topic names, parameter facts, beacon rows, random streams and geometry (plain);
+its ROS side (QoS, message conversions, node plumbing) in bob_interfaces.ros."""

@@ -1,7 +1,7 @@
 """One source for each parameter's facts: default, description, unit and allowed values.
 
 A parameter is declared once, as a dataclass field made by `param(...)`. The dataclass's validation
-(`check_fields`), the ROS parameter descriptors (`bob_interfaces.ros_params`), command-line checks and
+(`check_fields`), the ROS parameter descriptors (`bob_interfaces.ros.parameters`), command-line checks and
 the params files the orchestrator writes are all derived from that declaration.
 """
 
@@ -73,6 +73,12 @@ def param(default: object, description: str, **facts: object) -> object:
     """A dataclass field whose facts are a Param (see `params_of`)."""
     spec = Param(default, description, **facts)
     return dataclasses.field(default=default, metadata={"param": spec})
+
+
+def field_of(spec: Param) -> object:
+    """A dataclass field whose facts are `spec`, a Param declared once for several owners
+    (bob_interfaces.node_params)."""
+    return dataclasses.field(default=spec.default, metadata={"param": spec})
 
 
 def params_of(cls: type) -> dict[str, Param]:

@@ -1,4 +1,4 @@
-"""Counter-based random streams (MODEL.md section 6).
+"""Counter-based random streams (docs/model.md section 6).
 
 Every draw is a pure function of (run key, stream, step, draw index), so a lone agent node and the
 batch simulator draw the same numbers without sharing any generator state. The hash is splitmix64's
@@ -23,7 +23,7 @@ class StreamKind(IntEnum):
     TARGET = 3
     AGENT = 4
     LINK = 5  # index: the receiving buoy
-    AGENT_NOISE = 6  # index: the buoy; its sensing noise and detection draws (MODEL.md section 9.2)
+    AGENT_NOISE = 6  # index: the buoy; its sensing noise and detection draws (docs/model.md section 9.2)
 
 
 def mix64(z: int) -> int:

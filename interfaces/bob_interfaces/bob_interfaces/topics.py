@@ -1,16 +1,13 @@
-"""The topic contract: names, QoS profiles and the layout of array-encoded messages.
+"""The topic contract: names, namespaces and the mode codes (their QoS: bob_interfaces.ros.qos).
 
 Per-buoy topics are relative names (nodes run in namespace /bob_<i>); targets in /target_<m>.
 A fleet run under a namespace NS (`bob-fleet --namespace NS`) has every name under /NS: the nodes at
 the root of the fleet (world, metrics, recorder, viewers) run in /NS and the buoys in /NS/bob_<i>; the
 fleet-wide names, absolute here, are remapped by `fleet_remaps`.
-See interfaces/bob_interfaces/TOPICS.md for types, publishers, subscribers and rates.
+Their QoS is bob_interfaces.ros.qos; docs/topics.md gives types, publishers, subscribers and rates.
 """
 
 import re
-
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.qos_overriding_options import QoSOverridingOptions
 
 from bob_interfaces.beacon import BEACON_FIELDS, DEAD, SEARCH, TRACK  # noqa: F401 - part of the contract
 from bob_interfaces.validation import ParameterError
@@ -89,83 +86,3 @@ def buoy_namespace(index: int, fleet: str = "") -> str:
 
 def target_namespace(index: int, fleet: str = "") -> str:
     return f"{fleet}/{target_name(index)}"
-
-
-# Every per-step topic: reliable, volatile, keep_last 10 (a lockstep step never has more in flight).
-STEP_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)  # fmt: skip
-# The snapshots and running metrics: a lockstep world does not wait for their readers (metrics node,
-# recorder), so a reader busy for a moment must not lose a step: writer and reader keep 1000 samples.
-SNAPSHOT_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)  # fmt: skip
-# The mode is published on change and latched, so a late `ros2 topic echo` sees the current one.
-LATCHED_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)  # fmt: skip
-
-
-# The agent's inputs as a buoy's drivers publish them: pose and detections BEST_EFFORT (a subscription
-# that accepts BEST_EFFORT and RELIABLE publishers alike), the inbox RELIABLE. Each is overridable from a
-# params file (`qos_overrides./bob_<i>/pose.subscription.reliability`, `.depth`, `.history`); a fleet
-# sets pose and detections to RELIABLE, as the world publishes them, so lockstep never loses one.
-AGENT_INPUT_RELIABILITY = {
-    POSE: ReliabilityPolicy.BEST_EFFORT,
-    DETECTIONS: ReliabilityPolicy.BEST_EFFORT,
-    INBOX: ReliabilityPolicy.RELIABLE,
-}
-QOS_OVERRIDES = QoSOverridingOptions.with_default_policies()  # history, depth, reliability
-
-
-def agent_input_qos(topic: str) -> QoSProfile:
-    """A fresh default profile of an agent input (rclpy writes the overrides into the profile it is given)."""
-    return QoSProfile(
-        history=HistoryPolicy.KEEP_LAST, depth=10, reliability=AGENT_INPUT_RELIABILITY[topic],
-        durability=DurabilityPolicy.VOLATILE,
-    )  # fmt: skip
-
-
-def reliability_override(topic: str) -> dict[str, dict[str, dict[str, str]]]:
-    """The params-file entry that makes an agent's subscription to `topic` (fully qualified) RELIABLE."""
-    return {topic: {"subscription": {"reliability": "reliable"}}}
-
-
-# /diagnostics, as diagnostic_updater publishes it: reliable, volatile.
-DIAGNOSTICS_QOS = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)  # fmt: skip
-
-
-def contract(agents: int, targets: int) -> dict[str, tuple[str, QoSProfile]]:
-    """Every topic of a fleet with its type and QoS: what `ros2 topic list -t` shows (less rosout)."""
-    fleet = {
-        CLOCK: ("rosgraph_msgs/msg/Clock", STEP_QOS),
-        SWARM_AGENTS: ("geometry_msgs/msg/PoseArray", SNAPSHOT_QOS),
-        SWARM_TARGETS: ("geometry_msgs/msg/PoseArray", SNAPSHOT_QOS),
-        SWARM_MODES: ("std_msgs/msg/UInt32MultiArray", SNAPSHOT_QOS),
-        METRICS_XI: ("std_msgs/msg/Float64", SNAPSHOT_QOS),
-        METRICS_THETA: ("std_msgs/msg/Float64", SNAPSHOT_QOS),
-        DIAGNOSTICS: ("diagnostic_msgs/msg/DiagnosticArray", DIAGNOSTICS_QOS),
-    }
-    for i in range(agents):
-        ns = buoy_namespace(i)
-        fleet[f"{ns}/{POSE}"] = ("geometry_msgs/msg/PoseStamped", STEP_QOS)
-        fleet[f"{ns}/{DETECTIONS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
-        fleet[f"{ns}/{BEACON}"] = ("std_msgs/msg/Float64MultiArray", STEP_QOS)
-        fleet[f"{ns}/{INBOX}"] = ("std_msgs/msg/Float64MultiArray", STEP_QOS)
-        fleet[f"{ns}/{CMD_VEL}"] = ("geometry_msgs/msg/TwistStamped", STEP_QOS)
-        fleet[f"{ns}/{MODE}"] = ("std_msgs/msg/UInt8", LATCHED_QOS)
-        fleet[f"{ns}/{REJECTED}"] = ("std_msgs/msg/String", LATCHED_QOS)
-    for m in range(targets):
-        ns = target_namespace(m)
-        fleet[f"{ns}/{TARGET_POSE}"] = ("geometry_msgs/msg/PoseStamped", STEP_QOS)
-        fleet[f"{ns}/{TARGET_CONTACTS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
-        fleet[f"{ns}/{TARGET_OTHERS}"] = ("geometry_msgs/msg/PoseArray", STEP_QOS)
-        fleet[f"{ns}/{TARGET_CMD_VEL}"] = ("geometry_msgs/msg/TwistStamped", STEP_QOS)
-        fleet[f"{ns}/{REJECTED}"] = ("std_msgs/msg/String", LATCHED_QOS)
-    return fleet

@@ -2,8 +2,9 @@
 
 import pytest
 
-from bob_interfaces.messages import MessageError, StepClock
 from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
+from bob_interfaces.ros import messages
+from bob_interfaces.ros.messages import MessageError, StepClock
 
 
 def test_draws_are_a_pure_function_of_their_counters() -> None:
@@ -18,9 +19,9 @@ def test_draws_are_a_pure_function_of_their_counters() -> None:
 def test_the_step_clock_maps_steps_to_stamps_and_back() -> None:
     clock = StepClock(0.1)
     for step in (0, 1, 7, 123456):
-        assert clock.step_of(clock.stamp(step)) == step
-    stamp = clock.stamp(3)
+        assert clock.step_of(messages.ns_of(messages.step_stamp(clock, step))) == step
+    stamp = messages.step_stamp(clock, 3)
     stamp.nanosec += 1
     with pytest.raises(MessageError, match="stamp_not_on_a_step"):
-        clock.step_of(stamp)
-    assert clock.step_within(stamp) == 3
+        clock.step_of(messages.ns_of(stamp))
+    assert clock.step_within(messages.ns_of(stamp)) == 3

@@ -1,7 +1,7 @@
 """One buoy's strategy over time, from plain values: it perceives, hears beacons, and decides.
 
-This is the agent of MODEL.md sections 2-3 with its memory across steps, without messages, clocks
-or validation (bob_agent.handling adds those for the node). The reference engine runs one Buoy per
+This is the agent of docs/model.md sections 2-3 with its memory across steps, without messages, clocks
+or validation (bob_agent.core adds those for the node). The reference engine runs one Buoy per
 agent, so the node and the engine share every rule: which beacons are held and for how long, which
 sightings they still carry, and the decision itself.
 """

@@ -1,4 +1,4 @@
-"""The parameters of one agent's strategy (MODEL.md sections 2-3), declared once with their facts."""
+"""The parameters of one agent's strategy (docs/model.md sections 2-3), declared once with their facts."""
 
 from dataclasses import dataclass
 
@@ -6,7 +6,7 @@ from bob_interfaces.params import check_fields, param
 from bob_interfaces.validation import check_float
 
 SPEED_RULES = ("cap", "normalise")
-ADAPT_RULES = ("none", "engagement", "anchored")  # MODEL.md 9.3; docs/ADAPTIVE.md describes the rule
+ADAPT_RULES = ("none", "engagement", "anchored")  # docs/model.md 9.3; docs/ADAPTIVE.md describes the rule
 NETWORKS = ("knn", "symmetric")  # docs/SPLIT-K.md
 PEER_FIELDS = ("peer_k", "peer_k_fast", "peer_first_fast")  # set per buoy from fleet.* (Scenario.agent_params)
 

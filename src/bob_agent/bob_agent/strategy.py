@@ -1,4 +1,4 @@
-"""One agent's search-and-track strategy (MODEL.md sections 2-3), from what that agent knows.
+"""One agent's search-and-track strategy (docs/model.md sections 2-3), from what that agent knows.
 
 An agent knows its own state, its own detections (target positions within its sensing radius) and
 the beacons it received (each sender's position and own sighting). A step is, per agent:
@@ -64,7 +64,7 @@ def adapt_k(
     params: AgentParams,
     k_max: int,
 ) -> AgentState:
-    """MODEL.md 9.3, rules `engagement` and `anchored` (docs/ADAPTIVE.md): steer kappa so that the running
+    """docs/model.md 9.3, rules `engagement` and `anchored` (docs/ADAPTIVE.md): steer kappa so that the running
     share of tracking agents among itself and the buoys it hears (modes as recorded at the step's start)
     stays at a target that rises with the running count of targets in sight; more engaged than wanted
     shrinks k (less exploitation), less engaged grows it. `anchored` keeps kappa within a band around a

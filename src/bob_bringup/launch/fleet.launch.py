@@ -28,17 +28,18 @@ from launch.events import Shutdown
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-# name: (default, description, the bob-fleet option it sets; None: not passed on when empty)
+# name: (default, description, the bob-fleet option it sets). An empty value is not passed on: bob-fleet's
+# own default applies (its options are defined once, in bob_sim.ros.fleet). A launch starts 10 buoys by default.
 ARGUMENTS = {
     "agents": ("10", "number of buoys N", "--agents"),
-    "fast": ("0", "how many of the N are fast BoB-1 buoys", "--fast"),
-    "targets": ("1", "number of targets J", "--targets"),
+    "fast": ("", "how many of the N are fast BoB-1 buoys (empty: the scenario's)", "--fast"),
+    "targets": ("", "number of targets J (empty: the scenario's)", "--targets"),
     "k": ("", "topological neighbours of a slow buoy (empty: the scenario's)", "--k"),
-    "steps": ("2000", "steps to run", "--steps"),
-    "mode": ("lockstep", "lockstep or realtime", "--mode"),
-    "rate": ("10.0", "realtime: steps per second", "--rate"),
-    "seed": ("0", "run seed", "--seed"),
-    "scenario": ("evasive", "preset name or scenario YAML file", "--scenario"),
+    "steps": ("", "steps to run (empty: bob-fleet's default)", "--steps"),
+    "mode": ("", "lockstep or realtime (empty: bob-fleet's default, lockstep)", "--mode"),
+    "rate": ("", "realtime: steps per second (empty: bob-fleet's default)", "--rate"),
+    "seed": ("", "run seed (empty: the scenario's)", "--seed"),
+    "scenario": ("", "preset name or scenario YAML file (empty: bob-fleet's default, evasive)", "--scenario"),
     "arena": ("", "arena side L (empty: the scenario's)", "--arena"),
     "out": ("", "run directory (empty: results/fleet-<time>-d<domain>)", "--out"),
     "namespace": ("", "fleet namespace NS: every node and topic under /NS (empty: none)", "--namespace"),
@@ -66,8 +67,8 @@ def fleet_options(context) -> list[str]:
 
 def launch_fleet(context):
     from bob_interfaces import topics
-    from bob_sim.ros.fleet_inputs import launch_profiles, write_fleet_inputs  # the launch file's bob_sim imports
-    from bob_sim.ros.processes import default_spawn_gap
+    from bob_sim.ros.fleet.inputs import launch_profiles, write_fleet_inputs  # the launch file's bob_sim imports
+    from bob_sim.ros.fleet.processes import default_spawn_gap
 
     transport = LaunchConfiguration("transport").perform(context)  # one of TRANSPORTS (the argument's choices)
     fleet = topics.fleet_namespace(LaunchConfiguration("namespace").perform(context), "namespace")

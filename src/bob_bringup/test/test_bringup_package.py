@@ -7,8 +7,10 @@ from pathlib import Path
 import yaml
 
 from bob_interfaces import topics
-from bob_interfaces.messages import StepClock
-from bob_sim.ros import markers, orchestrator
+from bob_interfaces.ros import messages
+from bob_interfaces.ros.messages import StepClock
+from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.viewers import markers
 from bob_sim.viewing.frames import FrameAssembler
 
 PACKAGE = Path(__file__).resolve().parents[1]
@@ -40,7 +42,8 @@ def test_every_fleet_launch_argument_is_a_bob_fleet_option_and_its_default_is_ac
     argv += [option for _, _, option in flags.values()]
     parsed = vars(orchestrator.build_parser().parse_args(argv))  # exits (fails) on an unknown option
     assert parsed["agents"] == int(arguments["agents"][0]) and parsed["record_trajectory"]
-    assert parsed["mode"] == arguments["mode"][0] == "lockstep"
+    assert arguments["steps"][0] == arguments["mode"][0] == ""  # not restated: bob-fleet's own defaults apply
+    assert parsed["mode"] == "lockstep"
 
 
 def test_the_buoy_launch_declares_its_arguments() -> None:
@@ -65,5 +68,5 @@ def published_namespaces() -> set[str]:
     frames = FrameAssembler()
     for part, rows in (("agents", [(0.0, 0.0)]), ("targets", [(1.0, 1.0)]), ("modes", [0])):
         frame = frames.add(part, 1, rows)
-    built = markers.MarkerBuilder(arena=10.0, rho=1.0).build(frame, StepClock(1.0).stamp(1), {0: 2.0})
+    built = markers.MarkerBuilder(arena=10.0, rho=1.0).build(frame, messages.step_stamp(StepClock(1.0), 1), {0: 2.0})
     return {marker.ns for marker in built.markers}

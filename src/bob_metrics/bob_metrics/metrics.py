@@ -1,4 +1,4 @@
-"""Tracking performance Xi and engagement ratio Theta (MODEL.md section 5), with windowed series."""
+"""Tracking performance Xi and engagement ratio Theta (docs/model.md section 5), with windowed series."""
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -7,7 +7,7 @@ from bob_interfaces.geometry import Point, within
 
 
 def coverage(agents: Sequence[Point], targets: Sequence[Point], radius: float) -> list[bool]:
-    """Per target: is at least one agent within `radius` of it (MODEL.md section 1)."""
+    """Per target: is at least one agent within `radius` of it (docs/model.md section 1)."""
     return [any(within(target, agent, radius) for agent in agents) for target in targets]
 
 

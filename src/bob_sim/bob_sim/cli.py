@@ -8,7 +8,7 @@ from bob_interfaces.validation import ParameterError
 from bob_sim.commands import draw, export, reproduce, view
 from bob_sim.commands import run as run_command
 from bob_sim.commands import sweep as sweep_command
-from bob_sim.commands.scenario_args import one_line_errors
+from bob_sim.scenario.shortcuts import one_line_errors
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -36,12 +36,12 @@ targets:
   free_motion: straight # straight | waypoint
   waypoint_reach: 1.5
   waypoint_timeout: 200
-radio:                  # MODEL.md section 9.1 (all off: the ideal radio)
+radio:                  # docs/model.md section 9.1 (all off: the ideal radio)
   range: null           # r_c: beacons heard from at most this far (null: unlimited)
   loss: 0.0             # probability that a beacon in range is lost
   delay: 0              # largest delay of a beacon, steps (uniform 0..delay)
   max_age: 0            # a held beacon is used while at most this many steps old
-sensing:                # MODEL.md section 9.2 (all off: perfect sensing)
+sensing:                # docs/model.md section 9.2 (all off: perfect sensing)
   pose_sigma: 0.0       # own-position error, standard deviation per axis
   p_detect: 1.0         # probability of detecting a target within rho
   detect_sigma: 0.0     # detected target's position error, standard deviation per axis

@@ -1,4 +1,4 @@
-"""The watching and recording options of bob-fleet (bob_sim.ros.fleet_options) and `bob-sim view`'s refusals."""
+"""The watching and recording options of bob-fleet (bob_sim.ros.fleet.options) and `bob-sim view`'s refusals."""
 
 import argparse
 import socket
@@ -8,32 +8,32 @@ import pytest
 
 from bob_interfaces.validation import ParameterError
 from bob_sim.cli import main
-from bob_sim.ros import fleet_options
+from bob_sim.ros.fleet import options
 
 
 def parse(*argv: str) -> argparse.Namespace:
     parser = argparse.ArgumentParser()
-    fleet_options.add_options(parser)
+    options.add_options(parser)
     return parser.parse_args(argv)
 
 
 def test_view_takes_an_optional_port_and_storage_a_known_plugin() -> None:
     assert (parse().view, parse("--view").view, parse("--view", "8123").view) == (None, 0, 8123)
     assert (parse().storage, parse("--storage", "mcap").storage) == ("sqlite3", "mcap")
-    assert fleet_options.recorder_parameters(parse("--storage", "mcap")) == {"storage": "mcap"}
+    assert options.recorder_parameters(parse("--storage", "mcap")) == {"storage": "mcap"}
     with pytest.raises(SystemExit):
         parse("--storage", "zip")
 
 
 def test_a_port_out_of_range_or_in_use_is_refused_before_the_run() -> None:
-    fleet_options.check_options(parse("--view"))  # a free one: fine
+    options.check_options(parse("--view"))  # a free one: fine
     with pytest.raises(ParameterError, match="--view"):
-        fleet_options.check_options(parse("--view", "70000"))
+        options.check_options(parse("--view", "70000"))
     with socket.socket() as taken:
         taken.bind(("127.0.0.1", 0))
         taken.listen()
         with pytest.raises(ParameterError, match="a free TCP port"):
-            fleet_options.check_options(parse("--view", str(taken.getsockname()[1])))
+            options.check_options(parse("--view", str(taken.getsockname()[1])))
 
 
 @pytest.mark.parametrize(

@@ -1,13 +1,16 @@
-"""Frames from the /swarm snapshots (bob_sim.viewing.frames), and their RViz markers (bob_sim.ros.markers)."""
+"""Frames from the /swarm snapshots (bob_sim.viewing.frames), and their RViz markers (bob_sim.ros.viewers.markers)."""
 
 import math
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from bob_interfaces.messages import StepClock
-from bob_sim.ros.markers import DEAD_COLOUR, MODE_COLOURS, MarkerBuilder, repulsion_radii
+from bob_interfaces.ros import messages
+from bob_interfaces.ros.messages import StepClock
+from bob_sim.ros.viewers.markers import DEAD_COLOUR, MODE_COLOURS, MarkerBuilder, repulsion_radii
 from bob_sim.viewing.frames import FrameAssembler
+
+STEP_1, STEP_2 = (messages.step_stamp(StepClock(1.0), step) for step in (1, 2))
 
 
 def feed(assembler: FrameAssembler, step: int, agents, targets, modes):
@@ -46,7 +49,7 @@ def test_markers_show_every_buoy_by_mode_its_disc_label_the_targets_and_the_bord
     frames = FrameAssembler()
     feed(frames, 1, [(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)], [(3.0, 3.0)], [0, 1, 255])
     frame = feed(frames, 2, [(0.0, 1.0), (1.0, 0.0), (2.0, 0.0)], [(3.0, 4.0)], [0, 1, 255])
-    markers = MarkerBuilder(arena=10.0, rho=1.5).build(frame, StepClock(1.0).stamp(2)).markers
+    markers = MarkerBuilder(arena=10.0, rho=1.5).build(frame, STEP_2).markers
     by_ns: dict[str, list] = {}
     for marker in markers:
         by_ns.setdefault(marker.ns, []).append(marker)
@@ -67,14 +70,14 @@ def test_markers_show_every_buoy_by_mode_its_disc_label_the_targets_and_the_bord
 def test_repulsion_rings_are_drawn_for_the_buoys_whose_radius_is_known() -> None:
     frames = FrameAssembler()
     frame = feed(frames, 1, [(0.0, 0.0), (1.0, 0.0), (2.0, 3.0)], [(3.0, 3.0)], [0, 1, 0])
-    markers = MarkerBuilder(arena=10.0, rho=1.5).build(frame, StepClock(1.0).stamp(1), {0: 2.5, 2: 4.0}).markers
+    markers = MarkerBuilder(arena=10.0, rho=1.5).build(frame, STEP_1, {0: 2.5, 2: 4.0}).markers
     rings = [m for m in markers if m.ns == "repulsion"]
     assert [m.id for m in rings] == [0, 2]
     assert (rings[1].pose.position.x, rings[1].pose.position.y) == (2.0, 3.0)
     assert all(math.hypot(p.x, p.y) == pytest.approx(4.0) for p in rings[1].points)
     assert (rings[1].points[0].x, rings[1].points[0].y) == pytest.approx((rings[1].points[-1].x, rings[1].points[-1].y))
     assert not [
-        m for m in MarkerBuilder(10.0, 1.5).build(frame, StepClock(1.0).stamp(1)).markers if m.ns == "repulsion"
+        m for m in MarkerBuilder(10.0, 1.5).build(frame, STEP_1).markers if m.ns == "repulsion"
     ]
 
 

@@ -1,4 +1,4 @@
-"""The parameters of the target policies (MODEL.md section 4), declared once with their facts."""
+"""The parameters of the target policies (docs/model.md section 4), declared once with their facts."""
 
 from dataclasses import dataclass
 

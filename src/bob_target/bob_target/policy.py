@@ -1,4 +1,4 @@
-"""The target policies `evasive`, `waypoint` and `flee` (MODEL.md section 4), one target at a time.
+"""The target policies `evasive`, `waypoint` and `flee` (docs/model.md section 4), one target at a time.
 
 A target knows its own state, the agents in contact with it (within the sensing radius, from their
 positions at the start of the step, in agent index order), the other targets' positions at the start

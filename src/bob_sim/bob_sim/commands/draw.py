@@ -5,7 +5,7 @@ import math
 from pathlib import Path
 
 from bob_interfaces.validation import ParameterError
-from bob_sim.commands.scenario_args import add_scenario_options, scenario_from
+from bob_sim.scenario.shortcuts import add_scenario_options, scenario_from
 
 SNAPSHOT_STEPS = 2000  # default --steps of snapshot (the scenarios' run.steps is far too long to draw)
 ANIMATE_STEPS = 1000  # default --steps of animate

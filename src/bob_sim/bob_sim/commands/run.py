@@ -7,10 +7,10 @@ import time
 from pathlib import Path
 
 from bob_metrics.metrics import TrackingMetrics
-from bob_sim.commands.scenario_args import add_scenario_options, scenario_from
 from bob_sim.engine.batch import BatchSimulation
 from bob_sim.engine.reference import ReferenceWorld
 from bob_sim.scenario import Scenario
+from bob_sim.scenario.shortcuts import add_scenario_options, scenario_from
 from bob_sim.version import code_version
 
 PROGRESS_CHUNK = 10_000  # steps between progress updates on long runs

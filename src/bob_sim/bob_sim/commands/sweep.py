@@ -5,9 +5,9 @@ import sys
 from pathlib import Path
 
 from bob_interfaces.validation import ParameterError, check_int
-from bob_sim.commands.scenario_args import add_scenario_options, overrides_from
 from bob_sim.experiments.grid import parse_axis, points
 from bob_sim.experiments.sweep import run_sweep
+from bob_sim.scenario.shortcuts import add_scenario_options, overrides_from
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:

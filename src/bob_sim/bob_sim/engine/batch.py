@@ -13,9 +13,9 @@ from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
 from bob_metrics.metrics import theta, xi
 from bob_sim.engine import kernels, sea
 from bob_sim.scenario import Scenario
+from bob_sim.scenario.sea import SensingParams
 from bob_sim.world.kinematics import agent_bound
 from bob_sim.world.placement import agent_start, target_start
-from bob_sim.world.sensing import SensingParams
 from bob_target import policy
 
 POLICY_CODES = {"evasive": kernels.EVASIVE, "waypoint": kernels.WAYPOINT, "flee": kernels.FLEE}
@@ -112,7 +112,7 @@ class BatchSimulation:
                     *target_start(key, m, arena), arena, lambda d, s=stream, k=key: uniform(k, s, 0, d)
                 )
                 self.targets[r, m] = (o.x, o.y, o.heading, o.vx, o.vy, o.wx, o.wy, o.timer, o.encounters, 0)
-        # At sea (MODEL.md section 9) or with an adaptive k: the held beacons and those in flight (engine.sea).
+        # At sea (docs/model.md section 9) or with an adaptive k: the held beacons and those in flight (engine.sea).
         self.at_sea = not scenario.radio.ideal or scenario.sensing != SensingParams() or scenario.agent.adapt != "none"
         # At sea through the sensors alone, every buoy hears all: the ideal step's neighbour search (sea.step_sensed).
         plain_radio = scenario.radio.ideal and scenario.agent.adapt == "none" and scenario.agent.k_repulsion == 0

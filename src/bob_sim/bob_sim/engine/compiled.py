@@ -1,5 +1,6 @@
 """The numba options every kernel of the batch engine is compiled with."""
 
+import numba
 from numba import njit
 
 
@@ -9,3 +10,8 @@ def compiled(**options):
     are floored at eps, counts are at least 1), so the bits are the same, and the checks cost about 4%
     of a step (README, "The batch simulator")."""
     return njit(cache=True, error_model="numpy", **options)
+
+
+def use_threads(count: int) -> None:
+    """Run the parallel kernels (many replicas) on `count` threads."""
+    numba.set_num_threads(count)

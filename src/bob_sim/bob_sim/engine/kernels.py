@@ -44,7 +44,7 @@ PARAMS_DTYPE = np.dtype(
         ("policy", "i8"), ("speed", "f8"), ("t_limit", "i8"), ("t_evade", "i8"), ("d_tt", "f8"),
         ("t_radius", "f8"), ("t_exponent", "f8"), ("t_eps", "f8"), ("strict", "?"), ("free_waypoint", "?"),
         ("reach", "f8"), ("timeout", "i8"),
-        # the sea (MODEL.md section 9; radio_range < 0: unlimited) and the adaptive k (bob_sim.engine.sea)
+        # the sea (docs/model.md section 9; radio_range < 0: unlimited) and the adaptive k (bob_sim.engine.sea)
         ("radio_range", "f8"), ("loss", "f8"), ("max_age", "i8"), ("pose_sigma", "f8"), ("p_detect", "f8"),
         ("detect_sigma", "f8"), ("adapt", "?"), ("adapt_target", "f8"), ("adapt_rate", "f8"), ("adapt_gain", "f8"),
         ("adapt_per_target", "f8"), ("adapt_separation", "f8"), ("anchored", "?"), ("adapt_k_ref", "f8"),

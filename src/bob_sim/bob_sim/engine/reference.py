@@ -1,6 +1,6 @@
 """The plain reference engine: one replica stepped by the world, one Buoy per agent, one Target per target.
 
-It is the readable statement of MODEL.md's step order, with the same pieces the fleet's nodes run
+It is the readable statement of docs/model.md's step order, with the same pieces the fleet's nodes run
 (bob_sim.world.step.World, bob_agent.buoy.Buoy, bob_target.target.Target), and the yardstick the
 compiled batch engine is held equal to; it is far too slow for sweeps.
 """
@@ -64,7 +64,7 @@ class ReferenceWorld:
         self.world.targets[m] = (state.x, state.y)
 
     def step(self) -> StepRecord:
-        """Advance one step (phases A-D of MODEL.md section 3)."""
+        """Advance one step (phases A-D of docs/model.md section 3)."""
         self.t += 1
         t, world = self.t, self.world
         # Phase A: coverage from the agents' start positions; each target's policy; targets move.

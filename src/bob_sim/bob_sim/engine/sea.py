@@ -1,4 +1,4 @@
-"""The batch engine's step when the sea is not ideal (MODEL.md section 9) or the agents adapt their k.
+"""The batch engine's step when the sea is not ideal (docs/model.md section 9) or the agents adapt their k.
 
 The compiled twin of bob_sim.world.sensing (noisy poses, missed and noisy detections), bob_sim.world.link
 (range, loss, delay) and bob_agent.buoy (beacons held for max_age, the adaptive k), in the same

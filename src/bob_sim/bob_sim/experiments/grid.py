@@ -4,8 +4,8 @@ import itertools
 import math
 
 from bob_interfaces.validation import ParameterError
-from bob_sim.commands.scenario_args import SHORTCUTS
 from bob_sim.scenario.loading import parse_value, resolve_key
+from bob_sim.scenario.shortcuts import SHORTCUTS
 
 MAX_POINTS = 100_000  # a grid larger than this is a typo (k=1:10000000), not a sweep this machine can run
 

@@ -38,11 +38,10 @@ class Task:
 
 def run_task(task: Task) -> dict:
     """Run one replica with the batch engine (in a Dask worker); the result row."""
-    import numba
-
     from bob_sim.engine.batch import BatchSimulation
+    from bob_sim.engine.compiled import use_threads
 
-    numba.set_num_threads(1)  # one task per worker thread; replicas parallelise across tasks
+    use_threads(1)  # one task per worker thread; replicas parallelise across tasks
     scenario = scenario_from_dict(task.config)
     started, cpu = time.perf_counter(), time.process_time()
     sim = BatchSimulation(scenario, replicas=1, first_replica=task.replica)

@@ -1,1 +1,2 @@
-"""The ROS side of the simulator: the world node (with the link layer), agent hosting, the fleet orchestrator."""
+"""The ROS programs of the simulation, one folder each: the world node, the fleet orchestrator (bob-fleet),
+the recorder and the viewers."""

@@ -4,14 +4,14 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, replace
 
 from bob_agent.params import PEER_FIELDS, AgentParams
-from bob_interfaces.params import check_fields, param, params_of
+from bob_interfaces.node_params import SEED
+from bob_interfaces.params import check_fields, field_of, param, params_of
 from bob_interfaces.validation import ParameterError, check_float, check_int
-from bob_sim.world.link import RadioParams
-from bob_sim.world.sensing import SensingParams
+from bob_sim.scenario.sea import RadioParams, SensingParams
 from bob_target.params import TargetParams
 
 UPDATE_ORDERS = ("synchronous", "sequential")
-MAX_SEED = 2**63 - 1
+MAX_SEED = SEED.high
 SECTIONS = ("world", "fleet", "agent", "targets", "radio", "sensing", "engine", "run")
 
 
@@ -48,7 +48,7 @@ class FleetParams:
 
 @dataclass(frozen=True)
 class EngineParams:
-    """How agents are updated within a step (MODEL.md section 3)."""
+    """How agents are updated within a step (docs/model.md section 3)."""
 
     update_order: str = param("synchronous", "synchronous reads, or agents in index order (the reference code)",
                               choices=UPDATE_ORDERS)  # fmt: skip
@@ -62,7 +62,7 @@ class RunParams:
     """Length, seed, replicas, and the window of the metric series."""
 
     steps: int = param(400_000, "steps per replica", unit="steps", low=1)
-    seed: int = param(0, "run seed", low=0, high=MAX_SEED)
+    seed: int = field_of(SEED)
     replicas: int = param(1, "independent replicas", low=1)
     window: int = param(1000, "steps per window of the metric series", unit="steps", low=1)
 
@@ -73,7 +73,7 @@ class RunParams:
 @dataclass(frozen=True)
 class Scenario:
     """A whole run: world, fleet, the agents' common strategy, the targets, the buoys' radio and sensors
-    (MODEL.md section 9), engine and run settings.
+    (docs/model.md section 9), engine and run settings.
 
     `agent` holds the strategy parameters shared by every buoy; its k and v_max are replaced per
     buoy from `fleet` (see `agent_params`).

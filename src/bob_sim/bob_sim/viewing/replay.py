@@ -1,7 +1,7 @@
 """A recorded run for the browser view: frames and Xi/Theta read from a bob-fleet --record bag.
 
 The bag's /swarm/agents, /swarm/targets and /swarm/modes go through the same FrameAssembler as a live
-view; the k-th /metrics/xi and /metrics/theta are stamped with step k (bob_sim.ros.recorder). The
+view; the k-th /metrics/xi and /metrics/theta are stamped with step k (bob_sim.ros.recorder.node). The
 sim time of a step is that of the first /swarm/agents stamp, step 1, since a recording holds every
 step from the first. `Replay` plays the frames into a Feed at `rate` steps a second, and starts over
 after the last one.
@@ -15,7 +15,9 @@ from pathlib import Path
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 
-from bob_interfaces import messages, topics
+from bob_interfaces import topics
+from bob_interfaces.ros import messages
+from bob_interfaces.steps import NS_PER_S, StepClock
 from bob_interfaces.validation import ParameterError
 from bob_sim.viewing.frames import Frame, FrameAssembler
 from bob_sim.viewing.server import Feed
@@ -46,7 +48,7 @@ def read_recording(path: Path, trail: int = 20) -> Recording:
     store = get_typestore(Stores.ROS2_JAZZY)
     frames, assembler = [], FrameAssembler(trail)
     metric_values: dict[str, dict[int, float]] = {name: {} for name in METRICS}
-    clock: messages.StepClock | None = None
+    clock: StepClock | None = None
     with Reader(bag) as reader:
         wanted = [c for c in reader.connections if c.topic in SNAPSHOTS or c.topic in METRICS]
         for connection, stamp, raw in reader.messages(connections=wanted):
@@ -57,14 +59,14 @@ def read_recording(path: Path, trail: int = 20) -> Recording:
             if connection.topic == topics.SWARM_MODES:
                 step, values = messages.read_modes(msg)
             else:
-                clock = clock or messages.StepClock(stamp / messages.NS_PER_S)  # the first snapshot is step 1
+                clock = clock or StepClock(stamp / NS_PER_S)  # the first snapshot is step 1
                 step, values = messages.read_pose_array(msg, clock)
             frame = assembler.add(SNAPSHOTS[connection.topic], step, values)
             if frame is not None:
                 frames.append(frame)
         custom = reader.storage.metadata.custom
     xis, thetas = (metric_values[name] for name in METRICS)
-    step_ns = clock.ns_per_step if clock else messages.NS_PER_S
+    step_ns = clock.ns_per_step if clock else NS_PER_S
     series = {ns // step_ns: (xi, thetas[ns]) for ns, xi in xis.items() if ns in thetas}
     return Recording(_config(bag, custom), frames, series)
 

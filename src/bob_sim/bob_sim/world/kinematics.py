@@ -1,4 +1,4 @@
-"""The agents' and targets' move (MODEL.md phases A and D): integrate the commanded velocity, clamp."""
+"""The agents' and targets' move (docs/model.md phases A and D): integrate the commanded velocity, clamp."""
 
 from bob_interfaces.geometry import Point
 

@@ -1,45 +1,26 @@
-"""The radio (MODEL.md section 9.1): which beacons each buoy hears, with a range, seeded loss and delay.
+"""The radio (docs/model.md section 9.1): which beacons each buoy hears, with a range, seeded loss and delay.
 
 Recipient i hears sender j's beacon of step t only if |x_i - x_j| <= range (true positions at the
 start of the step). A beacon in range reaches i with probability 1 - loss, after a delay of 0..delay
 steps drawn uniformly; both draws come from i's LINK stream at the sending step (draws 2j and 2j + 1),
 so a run's link is reproducible from its seed. A recipient's inbox holds the newest row of each sender
 that arrived this step. With no range, loss 0 and delay 0 every live buoy hears every other one at
-once: the ideal radio of MODEL.md section 3. How long a recipient uses a held beacon (`max_age`) is
+once: the ideal radio of docs/model.md section 3. How long a recipient uses a held beacon (`max_age`) is
 the agent's business (bob_agent.buoy.Buoy).
 """
 
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import TypeVar
 
 import numpy as np
 
 from bob_interfaces.geometry import Point
-from bob_interfaces.params import check_fields, param
 from bob_interfaces.randomness import StreamKind, stream_id
+from bob_sim.scenario.sea import RadioParams
 from bob_sim.world import random_arrays
 
 Row = TypeVar("Row")
-
-
-@dataclass(frozen=True)
-class RadioParams:
-    """The radio of every buoy (all off: the ideal radio)."""
-
-    range: float | None = param(None, "r_c: beacons are heard from at most this far (null: unlimited)",
-                                unit="model units", low=0.0, optional=True, kind=float)  # fmt: skip
-    loss: float = param(0.0, "probability that a beacon in range is lost", low=0.0, high=1.0)
-    delay: int = param(0, "largest delay of a beacon (uniform 0..delay)", unit="steps", low=0, high=1000)
-    max_age: int = param(0, "a recipient uses a held beacon while at most this old", unit="steps", low=0)
-
-    def __post_init__(self) -> None:
-        check_fields(self, "radio.")
-
-    @property
-    def ideal(self) -> bool:
-        return self.range is None and self.loss == 0.0 and self.delay == 0 and self.max_age == 0
 
 
 class LinkLayer:

@@ -1,4 +1,4 @@
-"""Who is within the sensing radius of whom, and what an agent's sensors make of it (MODEL.md 9.2).
+"""Who is within the sensing radius of whom, and what an agent's sensors make of it (docs/model.md 9.2).
 
 Contacts and coverage use true positions. An agent perceives its own position with Gaussian noise
 of `pose_sigma` per axis (draws 0 and 1 of its AGENT_NOISE stream at the step), detects each target
@@ -8,25 +8,10 @@ defaults nothing is drawn and every perception is the truth.
 """
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 from bob_interfaces.geometry import Point, within
-from bob_interfaces.params import check_fields, param
 from bob_interfaces.randomness import StreamKind, normal_pair, stream_id, uniform
-
-
-@dataclass(frozen=True)
-class SensingParams:
-    """Every buoy's sensors (all off: perfect sensing)."""
-
-    pose_sigma: float = param(0.0, "standard deviation of the own-position error, per axis", unit="model units",
-                              low=0.0)  # fmt: skip
-    p_detect: float = param(1.0, "probability of detecting a target within rho", low=0.0, high=1.0)
-    detect_sigma: float = param(0.0, "standard deviation of a detected target's position error, per axis",
-                                unit="model units", low=0.0)  # fmt: skip
-
-    def __post_init__(self) -> None:
-        check_fields(self, "sensing.")
+from bob_sim.scenario.sea import SensingParams
 
 
 def contacts(target: Point, agents: Sequence[Point], radius: float) -> list[int]:

@@ -1,4 +1,4 @@
-"""The world's side of one step (MODEL.md section 3), written once for the reference engine and the
+"""The world's side of one step (docs/model.md section 3), written once for the reference engine and the
 world node.
 
 The world holds the true positions of agents and targets, their headings (the direction of their last

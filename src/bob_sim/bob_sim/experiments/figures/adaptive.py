@@ -1,4 +1,4 @@
-"""Beyond the paper (MODEL.md 9.3): the adaptive agents (agent.adapt = engagement and anchored, docs/ADAPTIVE.md)
+"""Beyond the paper (docs/model.md 9.3): the adaptive agents (agent.adapt = engagement and anchored, docs/ADAPTIVE.md)
 against the best fixed k of each condition and against the preset's k = 14, over a suite of conditions.
 
 The suite: the 12 tuning conditions (4 compositions x J = 1, 2, 3 at the paper's density, on an ideal sea)

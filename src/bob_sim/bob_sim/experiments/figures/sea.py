@@ -1,4 +1,4 @@
-"""Beyond the paper (MODEL.md section 9): Xi and Theta against the radio's range, the loss of beacons, the
+"""Beyond the paper (docs/model.md section 9): Xi and Theta against the radio's range, the loss of beacons, the
 noise of the own position and the probability of detection, one at a time from the ideal sea, for 50
 BoB-0 and for 15 BoB-1 + 35 BoB-0 (k = 14, t_mem = 20, J = 1).
 

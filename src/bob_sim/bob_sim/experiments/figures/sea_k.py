@@ -1,4 +1,4 @@
-"""Beyond the paper (MODEL.md section 9): how the optimum k* moves with the radio's range and the noise of
+"""Beyond the paper (docs/model.md section 9): how the optimum k* moves with the radio's range and the noise of
 the own position, for 50 BoB-0 and for 15 BoB-1 + 35 BoB-0 (t_mem = 20, J = 1).
 
 A limited range caps K_i at the buoys heard, so k then acts mostly through the repulsion strength

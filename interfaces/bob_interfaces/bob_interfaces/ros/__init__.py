@@ -1,0 +1,1 @@
+"""The ROS side of the contract: QoS, message conversions, node plumbing (rclpy and message packages)."""

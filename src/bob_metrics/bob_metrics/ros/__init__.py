@@ -1,0 +1,1 @@
+"""The metrics node over ROS 2 topics."""

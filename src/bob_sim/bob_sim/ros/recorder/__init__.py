@@ -1,0 +1,1 @@
+"""The recorder node: a run as a rosbag2 bag."""

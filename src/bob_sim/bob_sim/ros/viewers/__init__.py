@@ -1,0 +1,1 @@
+"""The viewer nodes: RViz markers and the browser view, from the /swarm snapshots."""

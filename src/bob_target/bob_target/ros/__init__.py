@@ -1,0 +1,1 @@
+"""The target node over ROS 2 topics."""
