@@ -11,7 +11,7 @@ import re
 import sys
 from pathlib import Path
 
-from bob_agent.node import PARAMETERS as AGENT
+from bob_agent.ros.node import PARAMETERS as AGENT
 from bob_buoy.ros.drive_bridge import PARAMETERS as DRIVE_BRIDGE
 from bob_buoy.ros.gate_node import PARAMETERS as GATE
 from bob_buoy.ros.gps_bridge import PARAMETERS as GPS_BRIDGE

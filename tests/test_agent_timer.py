@@ -4,13 +4,10 @@ GPS stops the stepping and says so; a silent inbox leaves the agent deciding alo
 
 import math
 
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseStamped
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from std_msgs.msg import Float64MultiArray
 
-from bob_agent.handling import AgentCore, Command, Rules
+from bob_agent.core import AgentCore, Command, Rules
 from bob_agent.params import AgentParams
 from bob_interfaces.beacon import BeaconRow
 
@@ -23,20 +20,13 @@ def timed_core(ns_per_step: int, **rules) -> AgentCore:
                                           **rules), seed=1)  # fmt: skip
 
 
-def pose(core: AgentCore, ns: int, x: float, y: float, clock_ns: int) -> None:
-    msg = PoseStamped()
-    msg.header.stamp, msg.header.frame_id = Time(sec=ns // S, nanosec=ns % S), "map"
-    msg.pose.position.x, msg.pose.position.y = x, y
-    core.on_pose(msg, clock_ns)
-
-
 def run(core: AgentCore, fixes: list[tuple[int, int]], ticks: list[int]) -> list[tuple[int, list]]:
     """Feed fixes (stamp, arrival, both ns) and ticks (ns) in time order; each tick with its outputs."""
     events = sorted([(arrival, 0, stamp) for stamp, arrival in fixes] + [(t, 1, t) for t in ticks])
     out = []
     for clock, kind, stamp in events:
         if kind == 0:
-            pose(core, stamp, SPEED * stamp / S, 2.0, clock)
+            core.on_pose(stamp, "map", SPEED * stamp / S, 2.0, clock_ns=clock)
         else:
             out.append((clock, core.tick(clock)))
     return out
@@ -88,9 +78,9 @@ def test_a_fix_stamped_after_the_step_boundary_but_before_the_tick_is_used() -> 
 
 def test_a_fix_stamped_after_the_clock_is_future_and_an_older_one_stale() -> None:
     core = timed_core(S)
-    pose(core, 5 * S, 1.0, 1.0, 4 * S)
-    pose(core, 3 * S, 1.0, 1.0, 4 * S)
-    pose(core, 2 * S, 1.0, 1.0, 4 * S)
+    core.on_pose(5 * S, "map", 1.0, 1.0, clock_ns=4 * S)
+    core.on_pose(3 * S, "map", 1.0, 1.0, clock_ns=4 * S)
+    core.on_pose(2 * S, "map", 1.0, 1.0, clock_ns=4 * S)
     assert dict(core.rejected) == {"pose_future": 1, "pose_stale": 1}
 
 
@@ -102,17 +92,17 @@ def test_a_dead_gps_stops_the_stepping_and_the_agent_says_gps_lost() -> None:
     assert stepped == [j * S + S // 2 for j in range(1, 8)]  # up to 2.5 s after the last fix, then nothing
     assert core.gps_lost(14 * S) and not core.gps_lost(5 * S)
     assert core.pose_age_ns(14 * S) == 9 * S
-    pose(core, 15 * S, 0.0, 0.0, 15 * S)
+    core.on_pose(15 * S, "map", 0.0, 0.0, clock_ns=15 * S)
     assert not core.gps_lost(15 * S) and core.tick(15 * S + 1)  # a fix again: it steps again
 
 
 def test_a_silent_inbox_leaves_the_agent_deciding_alone_and_it_says_so() -> None:
     core = timed_core(S, inbox_timeout_s=2.0)
-    pose(core, S, 0.0, 0.0, S)
+    core.on_pose(S, "map", 0.0, 0.0, clock_ns=S)
     assert core.tick(S + 1)
     assert core.alone(S + 1)  # nothing heard yet
-    core.on_inbox(Float64MultiArray(), S + 2)
+    core.on_inbox([], clock_ns=S + 2)
     assert not core.alone(2 * S) and core.inbox_age_ns(2 * S) == S - 2
-    pose(core, 4 * S, 0.0, 0.0, 4 * S)
+    core.on_pose(4 * S, "map", 0.0, 0.0, clock_ns=4 * S)
     outputs = core.tick(4 * S + 1)
     assert core.alone(4 * S + 1) and any(isinstance(o, Command) for o in outputs)  # it goes on alone

@@ -21,11 +21,10 @@ from bob_buoy.ros.drive_bridge import DriveBridgeNode
 from bob_buoy.ros.gate_node import GateNode
 from bob_buoy.ros.gps_bridge import GpsBridgeNode
 from bob_buoy.ros.sensor_bridge import SensorBridgeNode
-from bob_buoy.ros.wiring import time_of
-from bob_interfaces import messages, topics
+from bob_interfaces.ros import messages, qos
 
 NAMESPACE = "/bob_3"
-RELIABLE = topics.STEP_QOS
+RELIABLE = qos.STEP_QOS
 
 
 class Bench:
@@ -98,7 +97,7 @@ class Bench:
 
     def publish_command(self, vx: float, vy: float) -> None:
         ns = self.now().nanoseconds
-        self.cmd_pub.publish(messages.twist_stamped(vx, vy, time_of(ns)))
+        self.cmd_pub.publish(messages.twist_stamped(vx, vy, messages.time_of(ns)))
 
     def call(self, service: str, data: bool) -> SetBool.Response:
         client = self.clients[service]

@@ -10,7 +10,7 @@ from buoy_bench import Bench
 from conftest import PY, domain_env
 
 from bob_buoy.geodesy import Datum
-from bob_sim.ros.domain import DomainLease
+from bob_sim.ros.fleet.domain import DomainLease
 
 DATUM = Datum(59.9, 10.7)
 FENCE_M = [(-100.0, -100.0), (100.0, -100.0), (100.0, 100.0), (-100.0, 100.0)]
@@ -142,7 +142,7 @@ def test_an_agent_in_timer_mode_follows_the_fix_and_a_dead_gps_holds_the_buoy(be
     stops stepping and both say GPS lost; with no inbox at all the agent says it decides alone."""
     params = {"rate": 2.0, "seconds_per_step": 0.5, "fleet_size": 5, "pose_timeout_s": 1.5, "inbox_timeout_s": 1.0}
     args = [item for name, value in params.items() for item in ("-p", f"{name}:={value}")]
-    command = [PY, "-m", "bob_agent.node", "--ros-args", "-r", "__ns:=/bob_3", *args]
+    command = [PY, "-m", "bob_agent.ros.node", "--ros-args", "-r", "__ns:=/bob_3", *args]
     agent = subprocess.Popen(command, env=bench_env(bench), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         east = [10.0]

@@ -17,10 +17,11 @@ from sensor_msgs.msg import Imu
 
 from bob_buoy.drive import STAMPED, DriveRules, body_command
 from bob_buoy.frames import BODY_FRAME, heading_of
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns, stamp_ns
-from bob_interfaces import diagnostics, spinning, topics
+from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns
+from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
-from bob_interfaces.ros_params import declare
+from bob_interfaces.ros import diagnostics, messages, qos, spinning
+from bob_interfaces.ros.parameters import declare
 
 CMD_VEL_GATED = "cmd_vel_gated"
 DRIVE_CMD = "drive_cmd"
@@ -41,10 +42,10 @@ class DriveBridgeNode(Node):
         self.max_age_ns = round(self.rules.max_heading_age_s * 1e9)
         self.heading: tuple[int, float] | None = None  # stamp ns, yaw
         self.last: tuple[float, float] = (0.0, 0.0)
-        self.drive_pub = self.create_publisher(TwistStamped if self.stamped else Twist, DRIVE_CMD, topics.STEP_QOS)
+        self.drive_pub = self.create_publisher(TwistStamped if self.stamped else Twist, DRIVE_CMD, qos.STEP_QOS)
         self.subscriptions_ = [
             self.create_subscription(Imu, IMU, self.on_imu, SENSOR_QOS),
-            self.create_subscription(TwistStamped, CMD_VEL_GATED, self.on_command, topics.STEP_QOS),
+            self.create_subscription(TwistStamped, CMD_VEL_GATED, self.on_command, qos.STEP_QOS),
         ]
         self.counted = Counted(self, self.state)
 
@@ -54,7 +55,7 @@ class DriveBridgeNode(Node):
         if isinstance(yaw, str):
             self.counted.reject(yaw)
             return
-        ns = stamp_ns(msg.header.stamp)
+        ns = messages.ns_of(msg.header.stamp)
         if self.heading is None or ns >= self.heading[0]:
             self.heading = (ns, yaw)
 

@@ -25,10 +25,11 @@ from std_srvs.srv import SetBool
 from bob_buoy.gate import RATE, Change, Gate, GateRules
 from bob_buoy.geodesy import Datum, check_latitude, check_longitude
 from bob_buoy.geofence import Geofence
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns, optional_doubles, stamp_ns, time_of
-from bob_interfaces import diagnostics, messages, spinning, topics
+from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns, optional_doubles
+from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
-from bob_interfaces.ros_params import declare
+from bob_interfaces.ros import diagnostics, messages, qos, spinning
+from bob_interfaces.ros.parameters import declare
 from bob_interfaces.validation import ParameterError
 
 CMD_VEL_GATED = "cmd_vel_gated"
@@ -66,11 +67,11 @@ class GateNode(Node):
         super().__init__("gate", namespace=namespace or "", **options)
         self.gate = gate_from(self)
         self.rate = self.get_parameter("rate").value
-        self.gated_pub = self.create_publisher(TwistStamped, CMD_VEL_GATED, topics.STEP_QOS)
+        self.gated_pub = self.create_publisher(TwistStamped, CMD_VEL_GATED, qos.STEP_QOS)
         self.subscriptions_ = [
             self.create_subscription(PoseStamped, topics.POSE, self.on_pose, SENSOR_QOS),
-            self.create_subscription(TwistStamped, topics.CMD_VEL, self.on_command, topics.STEP_QOS),
-            self.create_subscription(PointStamped, RETURN_POINT, self.on_return_point, topics.STEP_QOS),
+            self.create_subscription(TwistStamped, topics.CMD_VEL, self.on_command, qos.STEP_QOS),
+            self.create_subscription(PointStamped, RETURN_POINT, self.on_return_point, qos.STEP_QOS),
         ]
         self.service_handles = [
             self.create_service(SetBool, f"~/{name}", lambda req, res, name=name: self.on_service(name, req, res))
@@ -92,7 +93,7 @@ class GateNode(Node):
         elif not (math.isfinite(p.x) and math.isfinite(p.y)):
             self.counted.reject("pose_non_finite")
         else:
-            self.gate.on_pose(stamp_ns(msg.header.stamp), p.x, p.y)
+            self.gate.on_pose(messages.ns_of(msg.header.stamp), p.x, p.y)
 
     def on_command(self, msg: TwistStamped) -> None:
         v = msg.twist.linear
@@ -105,10 +106,10 @@ class GateNode(Node):
         else:
             self.counted.taken += 1
             agent = (v.x, v.y)
-        command, change = self.gate.command(now_ns(self), stamp_ns(msg.header.stamp), agent)
+        command, change = self.gate.command(now_ns(self), messages.ns_of(msg.header.stamp), agent)
         self.log(change)
         if command is None:  # a bad agent command and no rule to replace it: hold still
-            command = self.gate.command(now_ns(self), stamp_ns(msg.header.stamp), (0.0, 0.0))[0]
+            command = self.gate.command(now_ns(self), messages.ns_of(msg.header.stamp), (0.0, 0.0))[0]
         self.send(command.stamp_ns, command.vx, command.vy)
 
     def on_return_point(self, msg: PointStamped) -> None:
@@ -146,7 +147,7 @@ class GateNode(Node):
             self.send(command.stamp_ns, command.vx, command.vy)
 
     def send(self, stamp: int, vx: float, vy: float) -> None:
-        self.gated_pub.publish(messages.twist_stamped(vx, vy, time_of(stamp)))
+        self.gated_pub.publish(messages.twist_stamped(vx, vy, messages.time_of(stamp)))
 
     def log(self, change: Change | None) -> None:
         if change is None:

@@ -15,10 +15,11 @@ from sensor_msgs.msg import NavSatFix
 
 from bob_buoy.geodesy import Datum
 from bob_buoy.gps import Fix, GpsRules, read_fix
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns, stamp_ns
-from bob_interfaces import diagnostics, spinning, topics
+from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns
+from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
-from bob_interfaces.ros_params import declare
+from bob_interfaces.ros import diagnostics, messages, qos, spinning
+from bob_interfaces.ros.parameters import declare
 
 FIX = "fix"
 PARAMETERS: dict[str, Param] = {**params_of(Datum), **params_of(GpsRules)}
@@ -32,13 +33,13 @@ class GpsBridgeNode(Node):
         self.datum = Datum(**{name: value[name] for name in params_of(Datum)})
         self.rules = GpsRules(**{name: value[name] for name in params_of(GpsRules)})
         self.newest: Fix | None = None
-        self.pose_pub = self.create_publisher(PoseStamped, topics.POSE, topics.STEP_QOS)
+        self.pose_pub = self.create_publisher(PoseStamped, topics.POSE, qos.STEP_QOS)
         self.subscription = self.create_subscription(NavSatFix, FIX, self.on_fix, SENSOR_QOS)
         self.counted = Counted(self, self.state)
 
     def on_fix(self, msg: NavSatFix) -> None:
         got = read_fix(
-            self.datum, self.rules, stamp_ns(msg.header.stamp), msg.status.status, msg.latitude, msg.longitude,
+            self.datum, self.rules, messages.ns_of(msg.header.stamp), msg.status.status, msg.latitude, msg.longitude,
             msg.position_covariance, msg.position_covariance_type,
         )  # fmt: skip
         if isinstance(got, str):

@@ -15,11 +15,12 @@ from rclpy.node import Node
 from sensor_msgs.msg import Imu
 
 from bob_buoy.frames import heading_of
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns, stamp_ns, time_of
+from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns
 from bob_buoy.sensing import FRAME_PARAM, Detections, SensingRules, SensorCore
-from bob_interfaces import diagnostics, messages, spinning, topics
+from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
-from bob_interfaces.ros_params import declare
+from bob_interfaces.ros import diagnostics, messages, qos, spinning
+from bob_interfaces.ros.parameters import declare
 
 CONTACTS = "contacts"
 IMU = "imu"
@@ -31,7 +32,7 @@ PARAMETERS: dict[str, Param] = {
 
 
 def read_stamp(msg, counted: Counted, kind: str) -> int | None:
-    ns = stamp_ns(msg.header.stamp)
+    ns = messages.ns_of(msg.header.stamp)
     if ns < 0:
         counted.reject(f"{kind}_negative_stamp")
         return None
@@ -46,7 +47,7 @@ class SensorBridgeNode(Node):
         self.body_frame = value["body_frame"]
         self.core = SensorCore(SensingRules(**{name: value[name] for name in params_of(SensingRules)}))
         self.published = 0
-        self.detections_pub = self.create_publisher(PoseArray, topics.DETECTIONS, topics.STEP_QOS)
+        self.detections_pub = self.create_publisher(PoseArray, topics.DETECTIONS, qos.STEP_QOS)
         self.subscriptions_ = [
             self.create_subscription(PoseStamped, topics.POSE, self.on_pose, SENSOR_QOS),
             self.create_subscription(Imu, IMU, self.on_imu, SENSOR_QOS),
@@ -81,7 +82,7 @@ class SensorBridgeNode(Node):
 
     def publish(self, detections: list[Detections]) -> None:
         for d in detections:
-            self.detections_pub.publish(messages.pose_array(d.points, time_of(d.stamp_ns)))
+            self.detections_pub.publish(messages.pose_array(d.points, messages.time_of(d.stamp_ns)))
             self.published += 1
 
     def state(self) -> tuple[bytes, str, dict[str, object]]:

@@ -1,32 +1,22 @@
-"""What every bridge node shares: stamps in ns, the sensor QoS of driver inputs, a counted rejection, a
+"""What every bridge node shares: the ROS clock in ns, the sensor QoS of driver inputs, a counted rejection, a
 /diagnostics status built from the node's counts, and optional double-array parameters."""
 
 from collections.abc import Callable, Mapping
 
-from builtin_interfaces.msg import Time
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.exceptions import ParameterUninitializedException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from bob_interfaces import diagnostics
-from bob_interfaces.diagnostics import DiagnosticsTopic
+from bob_interfaces.ros import diagnostics
+from bob_interfaces.ros.diagnostics import DiagnosticsTopic
 
-NS_PER_S = 1_000_000_000
 # Driver inputs (fix, imu, contacts): BEST_EFFORT, which matches BEST_EFFORT and RELIABLE drivers alike.
 SENSOR_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.BEST_EFFORT,
     durability=DurabilityPolicy.VOLATILE,
 )  # fmt: skip
-
-
-def stamp_ns(stamp: Time) -> int:
-    return stamp.sec * NS_PER_S + stamp.nanosec
-
-
-def time_of(ns: int) -> Time:
-    return Time(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
 
 
 def now_ns(node: Node) -> int:
