@@ -141,8 +141,10 @@ def test_buoy_launch_starts_a_whole_buoy_from_its_yaml_under_the_fleet_namespace
             assert state.strip() == "active [3]", state + log.read_text()[-2000:]
             nodes = set(poll(["node", "list"], env, lambda out: len(out.split()) >= 5).split())
             assert {n for n in nodes if not n.startswith("/launch_ros_")} == {f"{ns}/{name}" for name in BUOY_NODES}
-            assert ros2(["param", "get", f"{ns}/agent", "fleet_size"], env).strip() == "Integer value is: 7"
-            assert ros2(["param", "get", f"{ns}/gate", "geofence_margin_m"], env).strip() == "Double value is: 20.0"
+            got = poll(["param", "get", f"{ns}/agent", "fleet_size"], env, lambda out: "value is" in out)
+            assert got.strip() == "Integer value is: 7", got  # (a loaded machine may need the retries)
+            got = poll(["param", "get", f"{ns}/gate", "geofence_margin_m"], env, lambda out: "value is" in out)
+            assert got.strip() == "Double value is: 20.0", got
             fix = ("{header: {frame_id: gps}, status: {status: 0}, latitude: 59.9001, longitude: 10.7, "
                    "position_covariance_type: 1, position_covariance: [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]}")  # fmt: skip
             publisher = subprocess.Popen(
