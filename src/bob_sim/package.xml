@@ -28,6 +28,8 @@
   <exec_depend>bob_agent</exec_depend>
   <exec_depend>bob_target</exec_depend>
   <exec_depend>bob_metrics</exec_depend>
+  <!-- the buoys' hardware boundary in the loop (engine/chain, world/drivers) -->
+  <exec_depend>bob_buoy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

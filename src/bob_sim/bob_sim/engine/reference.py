@@ -12,7 +12,7 @@ from bob_agent.buoy import Buoy
 from bob_interfaces.beacon import BeaconRow
 from bob_interfaces.randomness import run_key
 from bob_sim.scenario import Scenario
-from bob_sim.world.step import World
+from bob_sim.world.step import AgentInputs, World
 from bob_target import policy
 from bob_target.target import Target
 
@@ -74,9 +74,7 @@ class ReferenceWorld:
             world.target_commands[m] = (state.vx, state.vy)
         world.move_targets()
         # Phase B: each agent records its mode, perceives the targets' new positions, expires memory.
-        beacons = {
-            i: self.buoys[i].perceive(t, *seen.pose, seen.detections) for i, seen in world.agent_inputs(t).items()
-        }
+        beacons = {i: self.perceive(i, t, seen) for i, seen in world.agent_inputs(t).items()}
         tracking = [row.tracking for row in beacons.values()]
         # Phases C and D: hear the beacons, decide, move.
         if self.scenario.engine.update_order == "synchronous":
@@ -89,7 +87,12 @@ class ReferenceWorld:
                 world.move_agent(i)
         return StepRecord(covered, tracking)
 
+    def perceive(self, i: int, t: int, seen: AgentInputs) -> BeaconRow:
+        """Agent i perceives what its sensors give it at step t; its beacon."""
+        return self.buoys[i].perceive(t, *seen.pose, seen.detections)
+
     def decide(self, i: int, rows: list[BeaconRow]) -> None:
+        """Agent i hears `rows` and decides; the world takes its velocity."""
         self.buoys[i].hear(rows)
         state = self.buoys[i].decide()
         self.world.agent_commands[i] = (state.vx, state.vy)
