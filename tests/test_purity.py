@@ -1,6 +1,7 @@
 """Where code may import ROS or numba is a place in the tree, checked by path:
 
-- ROS (rclpy, a ROS message package, launch) only inside a sub-package named `ros` of a package;
+- ROS (rclpy, a ROS message package, launch, and the packages' own `ros` sub-packages) only inside a
+  sub-package named `ros` of a package;
 - numba only inside bob_sim.engine (the compiled twin);
 - everything else is plain Python: it neither imports ROS or numba itself nor loads them through what it
   imports (checked in a fresh interpreter);
@@ -25,12 +26,14 @@ WITHOUT_SIM = [name for name in PACKAGES if name != "bob_sim" and "bob_sim" not 
 ROS_MODULES = (
     "rclpy", "launch", "launch_ros", "builtin_interfaces", "rosgraph_msgs", "rcl_interfaces", "rosidl_runtime_py",
 )  # fmt: skip
-WATCHED = ("rclpy", "numba", "bob_sim")
+WATCHED = ("rclpy", "std_msgs", "geometry_msgs", "numba", "bob_sim")
+ROS_LOADED = {"rclpy", "std_msgs", "geometry_msgs"}
 
 
 def is_ros(name: str) -> bool:
+    """A ROS module: rclpy, a message package, launch, or a project package's `ros` sub-package."""
     top = name.split(".")[0]
-    return top in ROS_MODULES or top.endswith(("_msgs", "_srvs"))
+    return top in ROS_MODULES or top.endswith(("_msgs", "_srvs")) or in_ros_place(name)
 
 
 def modules() -> dict[str, Path]:
@@ -86,8 +89,8 @@ def test_numba_is_imported_only_by_the_compiled_engine() -> None:
 
 def test_the_plain_modules_load_no_ros_through_their_imports() -> None:
     plain = [name for name in modules() if not in_ros_place(name)]
-    if "rclpy" in loaded_by(plain):  # name the culprits, one fresh interpreter each
-        assert {m: "rclpy" for m in plain if "rclpy" in loaded_by([m])} == {}
+    if loaded_by(plain) & ROS_LOADED:  # name the culprits, one fresh interpreter each
+        assert {m: loaded_by([m]) & ROS_LOADED for m in plain if loaded_by([m]) & ROS_LOADED} == {}
 
 
 def test_the_packages_without_the_simulator_load_neither_it_nor_numba() -> None:
@@ -95,9 +98,9 @@ def test_the_packages_without_the_simulator_load_neither_it_nor_numba() -> None:
     plain = [name for name in modules() if name.split(".")[0] in WITHOUT_SIM and not in_ros_place(name)]
     assert loaded_by(plain) == set()
     nodes = [name for name in modules() if name.split(".")[0] in WITHOUT_SIM and in_ros_place(name)]
-    assert loaded_by(nodes) == {"rclpy"}
+    assert not loaded_by(nodes) & {"numba", "bob_sim"}
 
 
 def test_the_compiled_engine_never_loads_ros() -> None:
     engine = [name for name in modules() if in_engine(name)]
-    assert "rclpy" not in loaded_by(engine)
+    assert not loaded_by(engine) & ROS_LOADED

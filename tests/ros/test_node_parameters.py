@@ -54,7 +54,7 @@ def test_the_orchestrator_rejects_bad_options_before_starting_anything(tmp_path,
 
 def test_the_agent_node_runs_alone_and_takes_its_id_from_the_namespace() -> None:
     code = (
-        "import rclpy; from bob_interfaces import spinning; from bob_agent.ros.node import AgentNode;"
+        "import rclpy; from bob_interfaces.ros import spinning; from bob_agent.ros.node import AgentNode;"
         "spinning.init(['x', '--ros-args', '-r', '__ns:=/fleet_a/bob_7']); n = AgentNode();"
         "print(n.buoy_id, n.params.k);"
         "n.destroy_node(); rclpy.try_shutdown()"

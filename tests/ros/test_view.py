@@ -98,7 +98,8 @@ def test_the_view_replays_a_recorded_bag(tmp_path: Path) -> None:
         url = re.search(r"http://127\.0\.0\.1:\d+/", replay.stdout.readline()).group(0)
         browser = HeadlessChromium(tmp_path / "chromium")
         browser.open(url)
-        browser.wait_for("bobView.frame && bobView.frame.step > 10")
+        # the replay starts over after the last step: the first frame well before it, the second the last
+        browser.wait_for(f"bobView.frame && bobView.frame.step > 10 && bobView.frame.step < {steps - 40}", timeout=60)
         frame1, info, rect, shot1 = frozen(browser)
         browser.wait_for(f"bobView.frame && bobView.frame.step == {steps}", timeout=60)
         frame2, _, _, shot2 = frozen(browser)

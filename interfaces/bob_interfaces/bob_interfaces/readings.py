@@ -54,3 +54,10 @@ def velocity(ns: int, frame: str, vx: float, vy: float, clock: StepClock) -> tup
     check_frame(frame)
     check_finite(vx, vy)
     return clock.step_of(ns), vx, vy
+
+
+def modes(data: Sequence[int]) -> tuple[int, list[int]]:
+    """/swarm/modes' data: (step, the mode of each buoy)."""
+    if len(data) < 1:
+        raise MessageError("bad_shape")
+    return int(data[0]), [int(m) for m in data[1:]]

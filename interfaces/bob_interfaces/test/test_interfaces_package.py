@@ -2,9 +2,10 @@
 
 import pytest
 
+from bob_interfaces.beacon import MessageError
 from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
 from bob_interfaces.ros import messages
-from bob_interfaces.ros.messages import MessageError, StepClock
+from bob_interfaces.steps import StepClock
 
 
 def test_draws_are_a_pure_function_of_their_counters() -> None:

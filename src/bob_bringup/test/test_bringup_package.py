@@ -8,7 +8,7 @@ import yaml
 
 from bob_interfaces import topics
 from bob_interfaces.ros import messages
-from bob_interfaces.ros.messages import StepClock
+from bob_interfaces.steps import StepClock
 from bob_sim.ros.fleet import orchestrator
 from bob_sim.ros.viewers import markers
 from bob_sim.viewing.frames import FrameAssembler

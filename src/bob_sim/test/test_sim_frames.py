@@ -6,7 +6,7 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from bob_interfaces.ros import messages
-from bob_interfaces.ros.messages import StepClock
+from bob_interfaces.steps import StepClock
 from bob_sim.ros.viewers.markers import DEAD_COLOUR, MODE_COLOURS, MarkerBuilder, repulsion_radii
 from bob_sim.viewing.frames import FrameAssembler
 

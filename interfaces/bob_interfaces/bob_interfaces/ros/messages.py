@@ -146,9 +146,7 @@ def modes_message(step: int, modes: Sequence[int]) -> UInt32MultiArray:
 
 
 def read_modes(msg: UInt32MultiArray) -> tuple[int, list[int]]:
-    if len(msg.data) < 1:
-        raise MessageError("bad_shape")
-    return int(msg.data[0]), [int(m) for m in msg.data[1:]]
+    return readings.modes(msg.data)
 
 
 # ---- start-up probes: the world's step-0 messages on a node's inputs, answered by the node's hello ----

@@ -15,8 +15,7 @@ from pathlib import Path
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 
-from bob_interfaces import topics
-from bob_interfaces.ros import messages
+from bob_interfaces import readings, topics
 from bob_interfaces.steps import NS_PER_S, StepClock
 from bob_interfaces.validation import ParameterError
 from bob_sim.viewing.frames import Frame, FrameAssembler
@@ -57,10 +56,12 @@ def read_recording(path: Path, trail: int = 20) -> Recording:
                 metric_values[connection.topic][stamp] = float(msg.data)
                 continue
             if connection.topic == topics.SWARM_MODES:
-                step, values = messages.read_modes(msg)
+                step, values = readings.modes(msg.data)
             else:
                 clock = clock or StepClock(stamp / NS_PER_S)  # the first snapshot is step 1
-                step, values = messages.read_pose_array(msg, clock)
+                ns = stamp_ns(msg.header.stamp)
+                points = [(p.position.x, p.position.y) for p in msg.poses]
+                step, values = readings.positions(ns, msg.header.frame_id, points, clock)
             frame = assembler.add(SNAPSHOTS[connection.topic], step, values)
             if frame is not None:
                 frames.append(frame)
@@ -69,6 +70,11 @@ def read_recording(path: Path, trail: int = 20) -> Recording:
     step_ns = clock.ns_per_step if clock else NS_PER_S
     series = {ns // step_ns: (xi, thetas[ns]) for ns, xi in xis.items() if ns in thetas}
     return Recording(_config(bag, custom), frames, series)
+
+
+def stamp_ns(stamp) -> int:
+    """A recorded header stamp (rosbags' builtin_interfaces/Time) in ns."""
+    return stamp.sec * NS_PER_S + stamp.nanosec
 
 
 def _config(bag: Path, custom: dict | None) -> dict:
