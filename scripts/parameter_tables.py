@@ -7,15 +7,26 @@ Each table sits between `<!-- parameters: NAME -->` and `<!-- end parameters -->
 """
 
 import argparse
+import dataclasses
 import re
 import sys
 from pathlib import Path
 
 from bob_agent.node import PARAMETERS as AGENT
-from bob_interfaces.params import markdown_table
+from bob_agent.params import PEER_FIELDS
+from bob_interfaces.params import markdown_table, params_of
+from bob_sim.scenario import Scenario
+from bob_sim.scenario.model import SECTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
-TABLES = {(ROOT / "docs" / "DEPLOY.md", "bob-agent"): AGENT}
+PER_BUOY = {"agent": ("k", "v_max", *PEER_FIELDS)}  # set per buoy from fleet.*, not keys of a scenario file
+SECTION_TYPES = {f.name: f.type for f in dataclasses.fields(Scenario)}
+TABLES = {(ROOT / "docs" / "DEPLOY.md", "bob-agent"): AGENT} | {
+    (ROOT / "docs" / "model.md", section): {
+        name: spec for name, spec in params_of(SECTION_TYPES[section]).items() if name not in PER_BUOY.get(section, ())
+    }
+    for section in SECTIONS
+}
 BLOCK = "<!-- parameters: {name} -->\n(.*?)<!-- end parameters -->"
 
 
