@@ -59,4 +59,5 @@ nav:
       - The full run, step by step: FULL-RUN.md
       - Lost runs: LOST-RUNS.md
       - Split k: SPLIT-K.md
+      - "Pre-registration: the confirmatory test": PREREGISTRATION.md
   - Benchmarks: benchmarks.md
