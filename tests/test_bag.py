@@ -131,7 +131,8 @@ def test_the_recorder_reads_stamps_from_serialized_bytes_and_survives_other_shap
 def test_recorded_topics_follow_the_contract_with_clock_last() -> None:
     chosen = recorded_topics(3, 2)
     contract = qos.contract(3, 2)
-    assert all(chosen[name] == contract[name] for name in chosen)
+    assert all(chosen[name] == contract[name] for name in chosen if name != "/rosout")
+    assert topics.DIAGNOSTICS in chosen and chosen["/rosout"][0] == "rcl_interfaces/msg/Log"  # a failsafe's story
     assert list(chosen)[-1] == topics.CLOCK
     assert "/bob_2/beacon" in chosen and "/bob_2/inbox" not in chosen and "/target_1/contacts" not in chosen
     names = list(chosen)

@@ -5,13 +5,14 @@ import os
 import shutil
 import signal
 import sqlite3
+import subprocess
 import threading
 import time
 from pathlib import Path
 
 import pytest
 import yaml
-from conftest import run_fleet, run_fleet_as, start_fleet, wait_for_json
+from conftest import PY, domain_env, run_fleet, run_fleet_as, start_fleet, wait_for_json
 from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
@@ -26,7 +27,9 @@ AGENTS, TARGETS, STEPS = 5, 2, 200
 SMALL = ["--agents", str(AGENTS), "--k", "2", "--targets", str(TARGETS), "--arena", "8", "--record"]
 NS = 1_000_000_000  # one step of sim time
 STORE = get_typestore(Stores.ROS2_JAZZY)
-PER_STEP = [name for name in recorded_topics(AGENTS, TARGETS) if not name.endswith(f"/{topics.MODE}")]
+LOGS = (topics.DIAGNOSTICS, "/rosout")  # on their nodes' clocks, not one a step
+PER_STEP = [name for name in recorded_topics(AGENTS, TARGETS) if not name.endswith(f"/{topics.MODE}")
+            and name not in LOGS]  # fmt: skip
 
 
 def read_bag(path: Path) -> dict[str, list[tuple[int, object]]]:
@@ -105,6 +108,8 @@ def test_a_recorded_bag_holds_every_step_and_reproduces_the_metrics(tmp_path: Pa
     assert published == running  # the metrics node's value at every step
     assert 0 < result["xi"] < 1 and 0 < result["theta"] < 1  # the run did track: the comparison bites
 
+    agent_statuses = {s.name for _, array in bag[topics.DIAGNOSTICS] for s in array.status}
+    assert {f"{topics.buoy_namespace(i)}/agent" for i in range(AGENTS)} <= agent_statuses
     info = json.loads((run_dir / "bag" / "bob.json").read_text())
     assert info["seed"] == 3 and info["config"] == result["config"] and info["version"] == result["version"]
     assert set(info["topics"]) == set(expected) and info["closed"] and info["steps"] == STEPS
@@ -217,3 +222,31 @@ def test_an_mcap_recording_holds_every_step_and_reads_with_an_independent_reader
     info = json.loads((run_dir / "bag" / "bob.json").read_text())
     assert counts == {k: v for k, v in info["message_counts"].items() if v}
     assert info["format"].startswith("rosbag2 version 9, mcap storage")
+
+
+OPERATOR = """
+import time, rclpy
+rclpy.init()
+node = rclpy.create_node("operator")
+for n in range(8):  # a line every 0.3 s while discovery finds the recorder
+    node.get_logger().warning(f"operator command {n}: hold all")
+    rclpy.spin_once(node, timeout_sec=0.3)
+"""
+
+
+def test_a_recorded_bag_holds_the_fleets_diagnostics_and_log_lines(tmp_path: Path) -> None:
+    """/diagnostics (every agent's status) and /rosout (here an operator's log line, as a gate's change of
+    rule or an operator command would be) are in the bag, on the run's timeline."""
+    run_dir = tmp_path / "run"
+    fleet = start_fleet(run_dir, *SMALL, "--steps", "300", "--mode", "realtime", "--rate", "20")
+    info = wait_for_json(run_dir / "fleet.json")
+    operator = subprocess.run([PY, "-c", OPERATOR], env=domain_env(info["domain_id"]), capture_output=True, text=True,
+                              timeout=60)  # fmt: skip
+    out, err = fleet.communicate(timeout=300)
+    assert fleet.returncode == 0 and operator.returncode == 0, out[-2000:] + err[-2000:] + operator.stderr[-2000:]
+    bag = read_bag(run_dir / "bag")
+    lines = [(stamp, line) for stamp, line in bag["/rosout"] if line.name == "operator"]
+    assert lines and all(line.msg.endswith(": hold all") for _, line in lines), bag["/rosout"][:5]
+    assert all(0 <= stamp <= 300 * NS for stamp, _ in lines)  # on the run's timeline
+    statuses = {status.name for _, array in bag[topics.DIAGNOSTICS] for status in array.status}
+    assert {f"{topics.buoy_namespace(i)}/agent" for i in range(AGENTS)} | {"/world"} <= statuses

@@ -2,8 +2,9 @@
 
 It subscribes, with the contract's reliability and durability and a deep buffer, to the fleet-wide
 topics (among them /swarm/agents and /swarm/targets: every buoy's and target's position at each step),
-each target's pose and cmd_vel, and each buoy's beacon, cmd_vel and mode, and writes the serialized
-messages as received (no deserialisation), so it stays cheap. Each buoy's own pose topic repeats its
+each target's pose and cmd_vel, each buoy's beacon, cmd_vel and mode, and /diagnostics and /rosout (so
+a failsafe's story, a gate's change of rule or an operator's command, replays with the run), and writes
+the serialized messages as received (no deserialisation), so it stays cheap. Each buoy's own pose topic repeats its
 /swarm/agents entry and adds half as many messages again, so it is recorded only with the parameter
 `poses`.
 
@@ -18,10 +19,10 @@ matched this node. The world waits for this node's /clock subscription (its para
 `clock_reader`) before step 1, so no step is lost. The hellos themselves are not recorded.
 
 Bag time: the sim time of the step a message belongs to (its header stamp; a beacon's step field;
-/swarm/modes' step; the k-th metrics value is step k; a mode, sent on change, takes the newest step
-seen). So the bag's timeline is the simulation's, equal to the stamps inside the messages and to the
-recorded /clock, whatever the wall-clock pace of the run; `ros2 bag play --rate R` replays R steps
-per second (1 s of sim time per step by default).
+/swarm/modes' step; the k-th metrics value is step k; a mode, sent on change, and a /diagnostics or
+/rosout message, stamped on its node's own clock, take the newest step seen). So the bag's timeline
+is the simulation's, equal to the stamps inside the messages and to the recorded /clock, whatever the
+wall-clock pace of the run; `ros2 bag play --rate R` replays R steps per second (1 s of sim time per step by default).
 
 The recorder finishes by itself once the last step is in (the metrics of step `steps` and a command
 of that step from every buoy alive then), or on SIGINT/SIGTERM; either way the bag is closed.
@@ -35,7 +36,7 @@ from importlib import import_module
 from pathlib import Path
 
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from bob_interfaces import topics
 from bob_interfaces.events import Event, emit
@@ -61,6 +62,13 @@ PARAMETERS = {
 FLEET = (topics.SWARM_AGENTS, topics.SWARM_TARGETS, topics.SWARM_MODES, topics.METRICS_XI, topics.METRICS_THETA)
 PER_TARGET = (topics.TARGET_POSE, topics.TARGET_CMD_VEL)  # cmd_vel last: its hello proves the pose matched too
 PER_BUOY = (topics.POSE, topics.CMD_VEL, topics.MODE, topics.BEACON)  # beacon last, for the same reason
+ROSOUT = "/rosout"  # ROS's own log topic: at the root in any fleet namespace
+# rcl's /rosout publisher: reliable, transient local (a late reader gets the recent lines), keep last 1000
+ROSOUT_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)  # fmt: skip
+ON_NEWEST_STEP = {"std_msgs/msg/UInt8", "diagnostic_msgs/msg/DiagnosticArray", "rcl_interfaces/msg/Log"}
 HEADERED = {"geometry_msgs/msg/PoseStamped", "geometry_msgs/msg/PoseArray", "geometry_msgs/msg/TwistStamped"}
 STEP_FIELD_FROM_END = 8 * (len(topics.BEACON_FIELDS) - 1)  # a beacon's data[1] (its step), from the end
 # Samples each subscription buffers while this process is busy (a commit, a CPU stall). With the
@@ -75,7 +83,8 @@ def recorded_topics(agents: int, targets: int, poses: bool = False) -> dict[str,
     names += [f"{topics.target_namespace(m)}/{name}" for m in range(targets) for name in PER_TARGET]
     per_buoy = [name for name in PER_BUOY if poses or name != topics.POSE]
     names += [f"{topics.buoy_namespace(i)}/{name}" for i in range(agents) for name in per_buoy]
-    return {name: contract[name] for name in [*names, topics.CLOCK]}
+    chosen = {name: contract[name] for name in [*names, topics.DIAGNOSTICS]}
+    return chosen | {ROSOUT: ("rcl_interfaces/msg/Log", ROSOUT_QOS), topics.CLOCK: contract[topics.CLOCK]}
 
 
 def reader_qos(offered: QoSProfile) -> QoSProfile:
@@ -155,7 +164,7 @@ class RecorderNode(Node):
     def _subscribe(self, name: str):
         msgtype, qos = self.topics[name]
         callback = self._callback(name, msgtype)
-        relative = name.lstrip("/")  # under this node's namespace, the fleet's
+        relative = name if name == ROSOUT else name.lstrip("/")  # under this node's namespace, the fleet's
         return self.create_subscription(message_class(msgtype), relative, callback, reader_qos(qos), raw=True)
 
     def _callback(self, name: str, msgtype: str):
@@ -171,7 +180,7 @@ class RecorderNode(Node):
             return lambda raw: self._write_stamped(connection, self._on_modes(raw), raw, name)
         if msgtype == "std_msgs/msg/Float64MultiArray":  # a beacon
             return lambda raw: self._write_stamped(connection, self._beacon_ns(raw), raw, name)
-        if msgtype == "std_msgs/msg/UInt8":  # a mode, on change
+        if msgtype in ON_NEWEST_STEP:  # a mode, on change; diagnostics and log lines on their nodes' clocks
             return lambda raw: self.bag.write(connection, self.newest, raw)
         buoy = name.startswith("/bob_") and name.endswith(f"/{topics.CMD_VEL}")
         if buoy:
