@@ -12,8 +12,8 @@ import re
 import sys
 from pathlib import Path
 
-from bob_agent.ros.node import PARAMETERS as AGENT
 from bob_agent.params import PEER_FIELDS
+from bob_agent.ros.node import PARAMETERS as AGENT
 from bob_interfaces.params import markdown_table, params_of
 from bob_sim.scenario import Scenario
 from bob_sim.scenario.model import SECTIONS
