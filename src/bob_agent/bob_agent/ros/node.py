@@ -211,8 +211,9 @@ class AgentPorts:
 class AgentNode(Node):
     """One buoy's agent; publishes beacon, cmd_vel (m/s), mode and rejected in its namespace."""
 
-    def __init__(self, namespace: str | None = None) -> None:
-        super().__init__("agent", namespace=namespace or "")
+    def __init__(self, namespace: str | None = None, **options) -> None:
+        """`options`: rclpy Node options (cli_args with remaps, context), for a host running several nodes."""
+        super().__init__("agent", namespace=namespace or "", **options)
         self.core = core_from(self, declare(self, PARAMETERS))
         rate, pose_type = self.get_parameter("rate").value, self.get_parameter("pose_type").value
         self.ports = AgentPorts(self, self.core, rate, pose_type)

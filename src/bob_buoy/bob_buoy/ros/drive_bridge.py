@@ -17,7 +17,7 @@ from sensor_msgs.msg import Imu
 
 from bob_buoy.drive import STAMPED, DriveRules, body_command
 from bob_buoy.frames import BODY_FRAME, heading_of
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns
+from bob_buoy.ros.wiring import Counted, now_ns, sensor_subscription
 from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
 from bob_interfaces.ros import diagnostics, messages, qos, spinning
@@ -44,7 +44,7 @@ class DriveBridgeNode(Node):
         self.last: tuple[float, float] = (0.0, 0.0)
         self.drive_pub = self.create_publisher(TwistStamped if self.stamped else Twist, DRIVE_CMD, qos.STEP_QOS)
         self.subscriptions_ = [
-            self.create_subscription(Imu, IMU, self.on_imu, SENSOR_QOS),
+            sensor_subscription(self, Imu, IMU, self.on_imu),
             self.create_subscription(TwistStamped, CMD_VEL_GATED, self.on_command, qos.STEP_QOS),
         ]
         self.counted = Counted(self, self.state)

@@ -25,7 +25,7 @@ from std_srvs.srv import SetBool
 from bob_buoy.gate import RATE, Change, Gate, GateRules
 from bob_buoy.geodesy import Datum, check_latitude, check_longitude
 from bob_buoy.geofence import Geofence
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns, optional_doubles
+from bob_buoy.ros.wiring import Counted, now_ns, optional_doubles, sensor_subscription
 from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
 from bob_interfaces.ros import diagnostics, messages, qos, spinning
@@ -69,7 +69,7 @@ class GateNode(Node):
         self.rate = self.get_parameter("rate").value
         self.gated_pub = self.create_publisher(TwistStamped, CMD_VEL_GATED, qos.STEP_QOS)
         self.subscriptions_ = [
-            self.create_subscription(PoseStamped, topics.POSE, self.on_pose, SENSOR_QOS),
+            sensor_subscription(self, PoseStamped, topics.POSE, self.on_pose),
             self.create_subscription(TwistStamped, topics.CMD_VEL, self.on_command, qos.STEP_QOS),
             self.create_subscription(PointStamped, RETURN_POINT, self.on_return_point, qos.STEP_QOS),
         ]

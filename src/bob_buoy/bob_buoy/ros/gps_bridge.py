@@ -15,7 +15,7 @@ from sensor_msgs.msg import NavSatFix
 
 from bob_buoy.geodesy import Datum
 from bob_buoy.gps import Fix, GpsRules, read_fix
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns
+from bob_buoy.ros.wiring import Counted, now_ns, sensor_subscription
 from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
 from bob_interfaces.ros import diagnostics, messages, qos, spinning
@@ -34,7 +34,7 @@ class GpsBridgeNode(Node):
         self.rules = GpsRules(**{name: value[name] for name in params_of(GpsRules)})
         self.newest: Fix | None = None
         self.pose_pub = self.create_publisher(PoseStamped, topics.POSE, qos.STEP_QOS)
-        self.subscription = self.create_subscription(NavSatFix, FIX, self.on_fix, SENSOR_QOS)
+        self.subscription = sensor_subscription(self, NavSatFix, FIX, self.on_fix)
         self.counted = Counted(self, self.state)
 
     def on_fix(self, msg: NavSatFix) -> None:

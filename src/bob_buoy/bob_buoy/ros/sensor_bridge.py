@@ -15,7 +15,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import Imu
 
 from bob_buoy.frames import heading_of
-from bob_buoy.ros.wiring import SENSOR_QOS, Counted, now_ns
+from bob_buoy.ros.wiring import Counted, now_ns, sensor_subscription
 from bob_buoy.sensing import FRAME_PARAM, Detections, SensingRules, SensorCore
 from bob_interfaces import topics
 from bob_interfaces.params import Param, params_of
@@ -49,9 +49,9 @@ class SensorBridgeNode(Node):
         self.published = 0
         self.detections_pub = self.create_publisher(PoseArray, topics.DETECTIONS, qos.STEP_QOS)
         self.subscriptions_ = [
-            self.create_subscription(PoseStamped, topics.POSE, self.on_pose, SENSOR_QOS),
-            self.create_subscription(Imu, IMU, self.on_imu, SENSOR_QOS),
-            self.create_subscription(PoseArray, CONTACTS, self.on_contacts, SENSOR_QOS),
+            sensor_subscription(self, PoseStamped, topics.POSE, self.on_pose),
+            sensor_subscription(self, Imu, IMU, self.on_imu),
+            sensor_subscription(self, PoseArray, CONTACTS, self.on_contacts),
         ]
         self.counted = Counted(self, self.state)
         self.counted.rejected = self.core.rejected  # one dictionary: the core counts, the status reports

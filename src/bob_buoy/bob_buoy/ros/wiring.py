@@ -8,15 +8,26 @@ from rclpy.exceptions import ParameterUninitializedException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos_overriding_options import QoSOverridingOptions
 
 from bob_interfaces.ros import diagnostics
 from bob_interfaces.ros.diagnostics import DiagnosticsTopic
 
-# Driver inputs (fix, imu, contacts): BEST_EFFORT, which matches BEST_EFFORT and RELIABLE drivers alike.
+# Driver inputs (fix, imu, contacts, pose): BEST_EFFORT, which matches BEST_EFFORT and RELIABLE drivers alike;
+# each overridable from a params file (`qos_overrides./bob_3/fix.subscription.reliability: reliable`, as a
+# lockstep simulation sets them, so no step loses an input).
 SENSOR_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.BEST_EFFORT,
     durability=DurabilityPolicy.VOLATILE,
 )  # fmt: skip
+
+
+def sensor_subscription(node: Node, kind: type, topic: str, callback):
+    """A driver input's subscription: SENSOR_QOS, with the params file's QoS overrides."""
+    profile = QoSProfile(history=SENSOR_QOS.history, depth=SENSOR_QOS.depth, reliability=SENSOR_QOS.reliability,
+                         durability=SENSOR_QOS.durability)  # fmt: skip
+    options = QoSOverridingOptions.with_default_policies()
+    return node.create_subscription(kind, topic, callback, profile, qos_overriding_options=options)
 
 
 def now_ns(node: Node) -> int:

@@ -11,6 +11,7 @@ dynamics amplify such a difference (as they amplify any: tests/test_chain.py).
 """
 
 from bob_buoy.drive import DriveRules, body_command
+from bob_buoy.frames import heading_of
 from bob_buoy.gate import Gate, GateRules
 from bob_buoy.geodesy import Datum
 from bob_buoy.gps import GpsRules, read_fix
@@ -46,15 +47,19 @@ class ChainWorld(ReferenceWorld):
                        UNKNOWN_COVARIANCE)  # fmt: skip
         sensor = self.sensors[i]
         sensor.on_contacts(ns, self.drivers.contacts(i, seen.pose, seen.detections), ns)
-        sensor.on_heading(ns, self.drivers.headings[i], ns)
+        sensor.on_heading(ns, self.heading(i), ns)
         [detections] = sensor.on_position(ns, fix.x, fix.y, ns)
         self.gates[i].on_pose(ns, fix.x, fix.y)
         return self.buoys[i].perceive(t, fix.x, fix.y, detections.points)
+
+    def heading(self, i: int) -> float:
+        """Buoy i's heading as its bridges read it: the yaw of its IMU's quaternion."""
+        return heading_of(*self.drivers.orientation(i), 0.0)
 
     def decide(self, i: int, rows: list[BeaconRow]) -> None:
         self.buoys[i].hear(rows)
         state = self.buoys[i].decide()
         ns = self.clock.ns(self.t)
         command, _ = self.gates[i].command(ns, ns, (state.vx, state.vy))
-        forward, yaw_rate = body_command(self.drive_rules, command.vx, command.vy, self.drivers.headings[i])
+        forward, yaw_rate = body_command(self.drive_rules, command.vx, command.vy, self.heading(i))
         self.world.agent_commands[i] = self.drivers.drive(i, forward, yaw_rate)

@@ -31,6 +31,11 @@ class SimDrivers:
         """(lat, lon) of a perceived position."""
         return self.datum.to_geodetic(position[0] * self.metres, position[1] * self.metres)
 
+    def orientation(self, i: int) -> tuple[float, float, float, float]:
+        """Buoy i's hull orientation as its IMU reports it: a quaternion (x, y, z, w), a yaw about z."""
+        yaw = self.headings[i]
+        return 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+
     def contacts(self, i: int, position: Point, detections: Sequence[Point]) -> list[Point]:
         """The detections, in metres in buoy i's body frame at `position`."""
         m, yaw = self.metres, self.headings[i]
