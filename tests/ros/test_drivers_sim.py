@@ -6,10 +6,15 @@ reference engine up to the conversion error.
 Until bob-fleet has a `--drivers sim` option, a FleetRun here starts buoy hosts where it starts agents."""
 
 import json
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
-from conftest import run_fleet_as
+import rclpy
+from conftest import run_fleet_as, wait_for_json
+from rosgraph_msgs.msg import Clock
+from std_srvs.srv import SetBool
 
 from bob_buoy.geodesy import Datum
 from bob_sim.engine.chain import ChainWorld
@@ -21,7 +26,10 @@ AGENT_PROGRAMS = ("bob_agent.ros.node", "bob_sim.ros.fleet.agent_host")
 
 
 class WithSimDrivers(orchestrator.FleetRun):
-    """bob-fleet with a buoy host (bob_sim.ros.buoy_host.host) for each agent process."""
+    """bob-fleet with a buoy host (bob_sim.ros.buoy_host.host) for each agent process; `gate_rate` > 0 lets
+    each gate send its overrides on its own (realtime)."""
+
+    gate_rate = 0.0
 
     def on_host(self, name: str, command: list[str]) -> list[str]:
         if len(command) > 2 and command[1] == "-m" and command[2] in AGENT_PROGRAMS:
@@ -34,6 +42,7 @@ class WithSimDrivers(orchestrator.FleetRun):
                     rest = rest[2:]
                 else:
                     args, rest = [*args, rest[0]], rest[1:]
+            host += ["--gate-rate", str(self.gate_rate)]
             command = [command[0], "-m", "bob_sim.ros.buoy_host.host", *host, *args]
         return super().on_host(name, command)
 
@@ -57,3 +66,100 @@ def test_a_fleet_of_whole_buoys_equals_the_plain_chain_bit_for_bit(tmp_path: Pat
         assert np.array_equal(recorded[t, :agents], np.array(chain.world.agents)), f"step {t + 1}"
         worst = max(worst, float(np.abs(recorded[t, :agents] - np.array(reference.world.agents)).max()))
     assert worst < 1e-6
+
+
+class Operator:
+    """An operator's console on a fleet's domain: the step the fleet is at (/clock) and SetBool service calls."""
+
+    def __init__(self, domain_id: int) -> None:
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node("operator", context=self.context)
+        self.step = 0
+        self.node.create_subscription(Clock, "/clock", self.on_clock, 10)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def on_clock(self, msg: Clock) -> None:
+        self.step = msg.clock.sec
+
+    def wait_for_step(self, step: int, timeout: float = 120.0) -> int:
+        deadline = time.monotonic() + timeout
+        while self.step < step and time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.05)
+        return self.step
+
+    def call(self, service: str, data: bool) -> int:
+        """Call `service` (std_srvs/SetBool); the step the fleet was at when it answered."""
+        client = self.node.create_client(SetBool, service)
+        assert client.wait_for_service(timeout_sec=20.0), service
+        future = client.call_async(SetBool.Request(data=data))
+        self.executor.spin_until_future_complete(future, timeout_sec=20.0)
+        assert future.result() is not None and future.result().success, service
+        return self.step
+
+    def close(self) -> None:
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def still(positions: np.ndarray, first: int, last: int) -> bool:
+    """Whether a buoy did not move from step `first` to step `last` (rows are steps 1, 2, ...)."""
+    return bool(np.abs(positions[first - 1 : last] - positions[first - 1]).max() == 0.0)
+
+
+def test_faults_in_a_running_fleet_gps_lost_hold_all_and_release_emergency_stop(tmp_path: Path, monkeypatch) -> None:
+    """A realtime fleet of 4 whole buoys: buoy 0's GPS stops (its gate holds it, the fleet goes on); an
+    operator holds every buoy through its gate's service (the fleet stops) and releases them (it moves
+    again); an emergency stop of buoy 1 stops it alone."""
+    run_dir, steps = tmp_path / "run", 260
+    argv = ["--agents", "4", "--k", "2", "--arena", "8", "--steps", str(steps), "--seed", "2", "--mode", "realtime",
+            "--rate", "10", "--record-trajectory", "--out", str(run_dir), "--json"]  # fmt: skip
+    actions: dict[str, int] = {}
+    monkeypatch.setenv("FASTDDS_BUILTIN_TRANSPORTS", "SHM")  # as the fleet's processes
+
+    def operate() -> None:
+        try:
+            operator = Operator(wait_for_json(run_dir / "fleet.json")["domain_id"])
+            try:
+                actions.update(_operate(operator))
+            finally:
+                operator.close()
+        except Exception as error:
+            actions["error"] = repr(error)
+
+    def _operate(operator: Operator) -> dict[str, int]:
+        actions: dict[str, int] = {}
+        if True:
+            operator.wait_for_step(40)
+            actions["gps_off"] = operator.call("/bob_0/sim_drivers/gps", False)
+            operator.wait_for_step(100)
+            actions["hold"] = max([operator.call(f"/bob_{i}/gate/hold", True) for i in range(4)])
+            operator.wait_for_step(140)
+            actions["release"] = min([operator.call(f"/bob_{i}/gate/hold", False) for i in range(4)])
+            operator.wait_for_step(180)
+            actions["estop"] = operator.call("/bob_1/gate/estop", True)
+        return actions
+
+    fleet = WithSimDrivers
+    fleet.gate_rate = 2.0
+    thread = threading.Thread(target=operate)
+    thread.start()
+    status, _ = run_fleet_as(fleet, argv)
+    thread.join(timeout=120)
+    assert status == 0 and set(actions) == {"gps_off", "hold", "release", "estop"}, actions
+    positions = np.load(run_dir / "trajectory.npz")["positions"][:, :4]  # (steps, buoys, 2)
+    result = json.loads((run_dir / "run.json").read_text())
+    assert result["dead_nodes"] == [] and result["steps"] == steps
+    gps_off, hold, release, estop = (actions[k] for k in ("gps_off", "hold", "release", "estop"))
+    margin = 10  # steps (1 s here) for a command to reach the world
+    stale = gps_off + 30 + margin  # the gate's pose_timeout_s: 3 steps... of sim time, 3 s
+    assert not still(positions[:, 0], gps_off - 20, gps_off)  # buoy 0 moved, then its GPS stopped ...
+    assert still(positions[:, 0], min(stale, hold), steps)  # ... and it holds to the end
+    for i in (1, 2, 3):
+        assert not still(positions[:, i], gps_off, hold)  # the fleet goes on without buoy 0
+        assert still(positions[:, i], hold + margin, release)  # held by the operator
+    assert any(not still(positions[:, i], release + margin, estop) for i in (2, 3))  # released: it moves again
+    assert not still(positions[:, 1], release + margin, estop)
+    assert still(positions[:, 1], estop + margin, steps)  # the emergency stop of buoy 1
+    assert any(not still(positions[:, i], estop + margin, steps) for i in (2, 3))  # the others go on

@@ -4,11 +4,15 @@ latitude/longitude about the datum), Imu (`imu`, the hull's heading) and body-fr
 `base_link`), each stamped as the world stamped the step; the drive bridge's body-frame command
 (`drive_cmd`, a TwistStamped in `base_link`) becomes the world's map-frame `cmd_vel` of that step
 (bob_sim.world.drivers: the hull turns by yaw rate x step, then runs at the forward speed). The world's
-start-up probes pass through as step-0 messages, and the buoy's hello comes back the same way."""
+start-up probes pass through as step-0 messages, and the buoy's hello comes back the same way.
+
+A fault to rehearse: `sim_drivers/gps` (std_srvs/SetBool, `data: false`) stops the GPS (no more fixes),
+`data: true` starts it again."""
 
 from geometry_msgs.msg import PoseArray, PoseStamped, TwistStamped
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, NavSatFix, NavSatStatus
+from std_srvs.srv import SetBool
 
 from bob_buoy.frames import BODY_FRAME
 from bob_buoy.geodesy import Datum
@@ -33,6 +37,8 @@ class SimDriverNode(Node):
         self.imu_pub = self.create_publisher(Imu, IMU, profile)
         self.contacts_pub = self.create_publisher(PoseArray, CONTACTS, profile)
         self.cmd_pub = self.create_publisher(TwistStamped, topics.CMD_VEL, profile)
+        self.gps_on = True
+        self.gps_service = self.create_service(SetBool, "~/gps", self.on_gps)
         self.subs = [
             self.create_subscription(PoseStamped, topics.POSE, self.on_pose, profile),
             self.create_subscription(PoseArray, topics.DETECTIONS, self.on_detections, profile),
@@ -53,7 +59,14 @@ class SimDriverNode(Node):
         q.x, q.y, q.z, q.w = self.drivers.orientation(0)
         imu.header.stamp, imu.header.frame_id = msg.header.stamp, BODY_FRAME
         self.imu_pub.publish(imu)
-        self.fix_pub.publish(fix)
+        if self.gps_on:
+            self.fix_pub.publish(fix)
+
+    def on_gps(self, request: SetBool.Request, response: SetBool.Response) -> SetBool.Response:
+        self.gps_on = bool(request.data)
+        response.success, response.message = True, "GPS " + ("on" if self.gps_on else "off")
+        self.get_logger().warning(f"simulated fault: {response.message}")
+        return response
 
     def on_detections(self, msg: PoseArray) -> None:
         position = self.poses.get(messages.ns_of(msg.header.stamp))
