@@ -42,7 +42,7 @@ def read_fix(
     covariance: Sequence[float], covariance_type: int,
 ) -> Fix | str:  # fmt: skip
     """The fix as a map position, or the reason (one of REASONS) it is rejected."""
-    if status <= STATUS_NO_FIX:
+    if status <= STATUS_NO_FIX:  # NO_FIX, or STATUS_UNKNOWN (-2), a NavSatFix's default
         return "no_fix"
     if not (math.isfinite(lat) and math.isfinite(lon)):
         return "non_finite"
