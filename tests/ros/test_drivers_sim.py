@@ -30,6 +30,7 @@ class WithSimDrivers(orchestrator.FleetRun):
     each gate send its overrides on its own (realtime)."""
 
     gate_rate = 0.0
+    geofence: tuple[float, ...] = ()  # [lat0, lon0, ...] of every gate
 
     def on_host(self, name: str, command: list[str]) -> list[str]:
         if len(command) > 2 and command[1] == "-m" and command[2] in AGENT_PROGRAMS:
@@ -43,6 +44,7 @@ class WithSimDrivers(orchestrator.FleetRun):
                 else:
                     args, rest = [*args, rest[0]], rest[1:]
             host += ["--gate-rate", str(self.gate_rate)]
+            host += [f"--geofence={','.join(map(repr, self.geofence))}"] * bool(self.geofence)
             command = [command[0], "-m", "bob_sim.ros.buoy_host.host", *host, *args]
         return super().on_host(name, command)
 
@@ -163,3 +165,31 @@ def test_faults_in_a_running_fleet_gps_lost_hold_all_and_release_emergency_stop(
     assert not still(positions[:, 1], release + margin, estop)
     assert still(positions[:, 1], estop + margin, steps)  # the emergency stop of buoy 1
     assert any(not still(positions[:, i], estop + margin, steps) for i in (2, 3))  # the others go on
+
+
+class Fenced(WithSimDrivers):
+    """Every gate fenced to the square of side 4 m about the datum (the arena is 8 m wide)."""
+
+    SQUARE = ((-2.0, -2.0), (2.0, -2.0), (2.0, 2.0), (-2.0, 2.0))
+    geofence = tuple(v for corner in SQUARE for v in Datum(0.0, 0.0).to_geodetic(*corner))
+
+
+def test_a_buoy_outside_its_geofence_returns_inside_ignoring_its_agent(tmp_path: Path) -> None:
+    """Buoys start anywhere in an 8 m arena with a 4 m geofence: each one outside is brought back inside by its
+    gate at the gate's return speed, and none strays far outside again while its agent pushes it out."""
+    from bob_buoy.geofence import Geofence
+
+    run_dir, steps = tmp_path / "run", 120
+    argv = ["--agents", "4", "--k", "2", "--arena", "8", "--steps", str(steps), "--seed", "2", "--record-trajectory",
+            "--out", str(run_dir), "--json"]  # fmt: skip
+    status, _ = run_fleet_as(Fenced, argv)
+    assert status == 0
+    positions = np.load(run_dir / "trajectory.npz")["positions"][:, :4]
+    fence = Geofence(Fenced.SQUARE)
+    depth = np.array([[fence.depth(tuple(p)) for p in row] for row in positions])  # (steps, buoys)
+    assert (depth[0] < 0).any(), depth[0]  # some buoy starts outside: the test bites
+    for i in range(4):
+        inside = np.flatnonzero(depth[:, i] >= 0)
+        assert inside.size, f"buoy {i} never came inside"
+        assert inside[0] <= 60  # at 0.1 m a step from at most 2 * sqrt(2) m outside
+        assert depth[inside[0] :, i].min() > -0.25, depth[inside[0] :, i].min()  # stays (about) inside

@@ -48,14 +48,19 @@ def values(**named: object) -> list[Parameter]:
     return [Parameter(name, value=value) for name, value in named.items()]
 
 
-def buoy_nodes(index: int, fleet: str, datum: Datum, seconds_per_step: float, gate_rate: float) -> list:
-    """Buoy `index`'s agent, bridges, gate and simulated drivers."""
+def buoy_nodes(
+    index: int, fleet: str, datum: Datum, seconds_per_step: float, gate_rate: float, fence: list[float] | None = None
+) -> list:
+    """Buoy `index`'s agent, bridges, gate (with the geofence `fence`, [lat0, lon0, ...], if given) and
+    simulated drivers."""
     ns = topics.buoy_namespace(index, fleet)
     common = values(use_sim_time=True)
     where = values(datum_lat=datum.datum_lat, datum_lon=datum.datum_lon)
     gps = [*common, *where, *values(max_distance_m=UNBOUNDED), *reliable(ns, "fix")]
     sensor = [*common, *values(max_range_m=UNBOUNDED), *reliable(ns, GPS_POSE, "imu", "contacts")]
     gate = [*common, *where, *values(rate=gate_rate, pose_timeout_s=3.0 * seconds_per_step), *reliable(ns, GPS_POSE)]
+    if fence:
+        gate += values(geofence=fence, geofence_margin_m=0.5, return_speed=0.1)  # a model buoy's speed
     drive = values(stamped=True, max_speed=UNBOUNDED, max_yaw_rate=UNBOUNDED, turn_time_s=seconds_per_step,
                    max_heading_age_s=UNBOUNDED)  # fmt: skip
     agent_remaps = {topics.POSE: GPS_POSE, topics.DETECTIONS: SENSOR_DETECTIONS, topics.CMD_VEL: AGENT_CMD_VEL}
@@ -78,6 +83,7 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--datum", default="0.0,0.0", help="LAT,LON of the map frame's origin, degrees")
     parser.add_argument("--seconds-per-step", type=float, default=1.0, help="seconds of sim time per step")
     parser.add_argument("--gate-rate", type=float, default=0.0, help="the gates' own command rate, Hz (0: lockstep)")
+    parser.add_argument("--geofence", default="", help="--geofence=LAT0,LON0,...: every gate's geofence (default: none)")
     options = parser.parse_args(remove_ros_args(argv)[1:])
     fleet = topics.fleet_namespace(options.namespace)
     ids = [int(i) for i in options.ids.split(",")]
@@ -87,7 +93,8 @@ def main(args: list[str] | None = None) -> int:
         print(f"bob-buoy-host: --datum {options.datum}: LAT,LON in degrees ({error})", file=sys.stderr)
         return 2
     step, rate = options.seconds_per_step, options.gate_rate
-    make = lambda: [node for i in ids for node in buoy_nodes(i, fleet, datum, step, rate)]  # noqa: E731
+    fence = [float(v) for v in options.geofence.split(",")] if options.geofence else None
+    make = lambda: [node for i in ids for node in buoy_nodes(i, fleet, datum, step, rate, fence)]  # noqa: E731
     return spinning.run("bob-buoy-host", make, argv)
 
 
