@@ -83,7 +83,7 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--datum", default="0.0,0.0", help="LAT,LON of the map frame's origin, degrees")
     parser.add_argument("--seconds-per-step", type=float, default=1.0, help="seconds of sim time per step")
     parser.add_argument("--gate-rate", type=float, default=0.0, help="the gates' own command rate, Hz (0: lockstep)")
-    parser.add_argument("--geofence", default="", help="--geofence=LAT0,LON0,...: every gate's geofence (default: none)")
+    parser.add_argument("--geofence", default="", help="--geofence=LAT0,LON0,...: each gate's geofence (default none)")
     options = parser.parse_args(remove_ros_args(argv)[1:])
     fleet = topics.fleet_namespace(options.namespace)
     ids = [int(i) for i in options.ids.split(",")]
