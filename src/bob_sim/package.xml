@@ -30,6 +30,9 @@
   <exec_depend>bob_metrics</exec_depend>
   <!-- the buoys' hardware boundary in the loop (engine/chain, world/drivers) -->
   <exec_depend>bob_buoy</exec_depend>
+  <!-- the simulated drivers of a buoy (ros/buoy_host): NavSatFix, Imu, the GPS fault service -->
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 
