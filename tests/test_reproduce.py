@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from bob_sim.cli import main
-from bob_sim.commands.reproduce import grown
 from bob_sim.experiments import figures as registry
+from bob_sim.experiments.campaign import grown
 from bob_sim.experiments.figure import FRESH_FIRST, Settings, grid
 from bob_sim.experiments.figures import density, memory, split_k
 

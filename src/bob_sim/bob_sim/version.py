@@ -8,8 +8,8 @@ from pathlib import Path
 
 @cache
 def code_version() -> str:
-    """e.g. '0.1.0+g1a2b3c4' (or '...dirty' with uncommitted changes to the code: docs/, where the rows of
-    a long run accumulate, does not count); the bare version outside git."""
+    """e.g. '0.1.0+g1a2b3c4' (or '...dirty' with uncommitted changes to the code: data/, where the rows of a
+    long run accumulate, and docs/ do not count); the bare version outside git."""
     try:
         base = version("bob_sim")
     except PackageNotFoundError:
@@ -17,7 +17,8 @@ def code_version() -> str:
     here = Path(__file__).resolve().parent
     try:
         commit = _git(here, "rev-parse", "--short=12", "HEAD")
-        dirty = bool(_git(here, "status", "--porcelain", "--untracked-files=no", "--", ":/", ":(exclude,top)docs"))
+        excluded = (":(exclude,top)docs", ":(exclude,top)data")
+        dirty = bool(_git(here, "status", "--porcelain", "--untracked-files=no", "--", ":/", *excluded))
     except (OSError, subprocess.CalledProcessError):
         return base
     return f"{base}+g{commit}{'.dirty' if dirty else ''}"
