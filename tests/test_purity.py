@@ -23,7 +23,8 @@ COMPILED = {
     "bob_sim.engine.batch", "bob_sim.engine.compiled", "bob_sim.engine.jit_random", "bob_sim.engine.kernels",
     "bob_sim.engine.sea", "bob_sim.cli",
     "bob_sim.commands.run", "bob_sim.experiments.drawing", "bob_sim.commands.adaptive", "bob_sim.commands.lost_runs",
-    "bob_sim.experiments.adaptive_study", "bob_sim.experiments.lost_replay",
+    "bob_sim.experiments.adaptive_study", "bob_sim.experiments.lost_replay", "bob_sim.experiments.factorial",
+    "bob_sim.commands.factorial",
 }  # fmt: skip
 
 

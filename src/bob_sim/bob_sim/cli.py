@@ -5,7 +5,7 @@ import sys
 from collections.abc import Sequence
 
 from bob_interfaces.validation import ParameterError
-from bob_sim.commands import adaptive, confirm, draw, export, lost_runs, reproduce, view
+from bob_sim.commands import adaptive, composition, confirm, draw, export, factorial, lost_runs, reproduce, view
 from bob_sim.commands import run as run_command
 from bob_sim.commands import sweep as sweep_command
 from bob_sim.commands.scenario_args import one_line_errors
@@ -22,6 +22,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     confirm.add_parser(commands)
     lost_runs.add_parser(commands)
     adaptive.add_parser(commands)
+    factorial.add_parser(commands)
+    composition.add_parser(commands)
     view.add_parser(commands)
     export.add_parser(commands)
     args = parser.parse_args(argv)

@@ -82,18 +82,22 @@ class Pool:
     steps: int = PAPER_STEPS
 
     @classmethod
-    def of(cls, rows: Iterable[Mapping], lost: bool = False) -> "Pool":
-        """The cells of rows carrying their full configuration (`config`): without their lost runs (the primary
-        estimand), or with `lost` all of them."""
+    def of(cls, rows: Iterable[Mapping], lost: bool = False, steps: int = PAPER_STEPS) -> "Pool":
+        """The cells of rows carrying their full configuration (`config`), runs of `steps` steps: without their
+        lost runs (the primary estimand), or with `lost` all of them."""
         cells = {}
         for key, members in by_configuration(rows).items():
             kept = members if lost else [r for r in members if not is_lost(r, members)]
             cells[key] = Cell(key, np.array([r["xi"] for r in kept]), np.array([r["theta"] for r in kept]))
-        return cls(cells)
+        return cls(cells, steps=steps)
+
+    def key(self, overrides: Mapping[str, object]) -> str:
+        """The configuration key of the scenario with these overrides, at the pool's steps."""
+        return config_key(config_of(self.scenario, {**overrides, "run.steps": self.steps}))
 
     def cell(self, overrides: Mapping[str, object]) -> Cell:
         """The cell of the scenario with these overrides, at the pool's steps (KeyError naming it if none)."""
-        key = config_key(config_of(self.scenario, {**overrides, "run.steps": self.steps}))
+        key = self.key(overrides)
         if key not in self.cells:
             raise KeyError(f"no rows for {dict(overrides)}")
         return self.cells[key]

@@ -66,10 +66,12 @@ def describe(planned: list[Planned]) -> list[dict]:
 
 
 def run(out: Path, workers: int, progress: Callable[[int, int], None] | None = None,
-        families: Iterable[design.Family] | None = None, steps: int = design.STEPS) -> int:  # fmt: skip
-    """Run (or, with rows in `out`, complete) the plan; the number of runs made now."""
-    planned = plan(families, steps)
-    record = {"seed": design.SEED, "steps": steps, "scenario": design.SCENARIO, "plan": describe(planned)}
+        families: Iterable[design.Family] | None = None, steps: int = design.STEPS, seed: int = design.SEED,
+        task: Callable[[Task], dict] = run_task) -> int:  # fmt: skip
+    """Run (or, with rows in `out`, complete) the plan of `families` (default: the confirmatory design) with its
+    runs made by `task`; the number of runs made now."""
+    planned = plan(families, steps, seed)
+    record = {"seed": seed, "steps": steps, "scenario": design.SCENARIO, "plan": describe(planned)}
     out.mkdir(parents=True, exist_ok=True)
     path = out / PLAN
     if path.exists():
@@ -81,14 +83,14 @@ def run(out: Path, workers: int, progress: Callable[[int, int], None] | None = N
     stores, done = {}, set()
     for name in dict.fromkeys(p.family for p in planned):
         store = RowStore(out / name, None)
-        (out / name).mkdir(exist_ok=True)
+        (out / name).mkdir(parents=True, exist_ok=True)
         rows = store.load()
         store.rewrite(rows)  # drops a line cut short by a kill
         stores[name] = store
         done |= {(name, r["point"], r["replica"]) for r in rows}
         manifest = out / name / MANIFEST
         if not manifest.exists():
-            manifest.write_text(json.dumps({"scenario": design.SCENARIO, "seed": design.SEED, "steps": steps,
+            manifest.write_text(json.dumps({"scenario": design.SCENARIO, "seed": seed, "steps": steps,
                                             "version": code_version()}, indent=1) + "\n")  # fmt: skip
     todo = [p for p in planned if (p.family, p.task.point, p.task.replica) not in done]
     if progress:
@@ -98,7 +100,7 @@ def run(out: Path, workers: int, progress: Callable[[int, int], None] | None = N
     finished = len(planned) - len(todo)
     context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures = {pool.submit(run_task, p.task): p.family for p in todo}
+        futures = {pool.submit(task, p.task): p.family for p in todo}
         for future in as_completed(futures):
             stores[futures[future]].append({"family": futures[future], **future.result()})
             finished += 1
@@ -109,22 +111,23 @@ def run(out: Path, workers: int, progress: Callable[[int, int], None] | None = N
 
 def stored_rows(out: Path) -> list[dict]:
     """Every complete row of a confirmatory directory."""
-    return [row for path in sorted(out.glob(f"*/{MANIFEST}")) for row in RowStore(path.parent, None).load()]
+    return [row for path in sorted(out.rglob(MANIFEST)) for row in RowStore(path.parent, None).load()]
 
 
 def exploratory_rows(roots: Iterable[Path]) -> list[dict]:
-    """The rows of the exploratory sweeps (every sweep.json under the roots, with its results.jsonl), each given
-    its full configuration from its sweep's manifest (their rows are compact)."""
+    """The rows of the sweeps under the roots (every sweep.json with its results.jsonl), each with its full
+    configuration: its own, or a compact row's from its sweep's manifest."""
     rows = []
     for root in roots:
         for manifest in sorted(root.rglob(MANIFEST)):
             spec = json.loads(manifest.read_text())
-            if "overrides" not in spec or "grid" not in spec:
-                continue
-            keys = list(spec["grid"][0]) if spec["grid"] else []
+            compact = "overrides" in spec and "grid" in spec
+            keys = list(spec["grid"][0]) if compact and spec["grid"] else []
             configs: dict[str, dict] = {}
             for row in RowStore(manifest.parent, None).load():
                 if "config" not in row:
+                    if not compact:
+                        continue
                     values = {k: row[k] for k in keys}
                     ident = json.dumps(values, sort_keys=True)
                     if ident not in configs:
