@@ -2,7 +2,7 @@
 
 from bob_sim.experiments.figures import theta_xi
 from bob_sim.experiments.lost import lost_runs
-from bob_sim.experiments.report import lost_text
+from bob_sim.experiments.report import lost_text, write_lost
 
 
 def row(k: int, replica: int, xi: float) -> dict:
@@ -25,13 +25,19 @@ def test_at_the_random_encounter_floor_no_run_is_lost() -> None:
 def test_the_report_names_each_lost_run_or_says_none() -> None:
     rows = [row(13, r, 0.52) for r in range(3)] + [row(13, 3, 0.171)]
     text = lost_text(theta_xi.FIGURE, lost_runs(rows, list(theta_xi.FIGURE.keys)), len(rows))
-    assert text.endswith(": 1 of 4: targets.count=1, fleet.k=13 replica 3 (Xi 0.171, median 0.520).")
+    assert text.endswith(": 1 of 4, listed in `theta-xi-lost.csv` beside the points.")
     assert lost_text(theta_xi.FIGURE, [], 4).endswith(": none of 4.")
+
+
+def test_the_lost_runs_csv_names_each_run(tmp_path) -> None:
+    rows = [row(13, r, 0.52) for r in range(3)] + [row(13, 3, 0.171)]
+    write_lost(tmp_path / "lost.csv", theta_xi.FIGURE, lost_runs(rows, list(theta_xi.FIGURE.keys)))
+    lines = (tmp_path / "lost.csv").read_text().splitlines()
+    assert lines == ["targets.count,fleet.k,replica,xi,median_xi", "1,13,3,0.171,0.52"]
 
 
 def test_a_lost_replica_met_in_two_sweeps_is_named_and_counted_once() -> None:
     rows = [row(13, r, 0.52) for r in range(3)] + [row(13, 3, 0.171)]
     runs = theta_xi.FIGURE.distinct_runs(rows + rows[2:])  # replicas 2 and 3 again, from a second sweep
     assert [r["replica"] for r in runs] == [0, 1, 2, 3]
-    text = lost_text(theta_xi.FIGURE, lost_runs(runs, list(theta_xi.FIGURE.keys)), len(runs))
-    assert text.endswith(": 1 of 4: targets.count=1, fleet.k=13 replica 3 (Xi 0.171, median 0.520).")
+    assert len(lost_runs(runs, list(theta_xi.FIGURE.keys))) == 1

@@ -38,6 +38,11 @@ def tiny_figures(monkeypatch):
     return figures
 
 
+def flat(text: str) -> str:
+    """The text with its line breaks and runs of spaces as single spaces (paragraphs are wrapped)."""
+    return " ".join(text.split())
+
+
 def rows(path: Path) -> list[dict]:
     return [json.loads(line) for line in path.read_text().splitlines()]
 
@@ -67,9 +72,10 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
             assert {r["replica"] for r in fresh_rows} == {FRESH_FIRST, FRESH_FIRST + 1, FRESH_FIRST + 2}
             assert len(fresh_rows) == 3 * len(fresh_csv) and all(r["replicas"] == "3" for r in fresh_csv)
     text = (docs / "REPORT-quick.md").read_text()
-    assert f"`bob-sim reproduce --figure all --quick --out {out} --report {docs} --seed 4`" in text
-    assert "Mode **quick**: 6 points x 2 replicas (0..1), 300 steps per run, seed 4" in text
-    assert f"ran again on 3 fresh replicas ({FRESH_FIRST}..{FRESH_FIRST + 2})" in text
+    assert all(len(line) <= 400 for line in text.splitlines() if not line.startswith(("|", "<!--")))  # wrapped
+    assert f"`bob-sim reproduce --figure all --quick --out {out} --report {docs} --seed 4`" in flat(text)
+    assert "Mode **quick**: 6 points x 2 replicas (0..1), 300 steps per run, seed 4" in flat(text)
+    assert f"ran again on 3 fresh replicas ({FRESH_FIRST}..{FRESH_FIRST + 2})" in flat(text)
     assert text.index("## memory:") < text.index("## density:") < text.index("## split-k:") < text.index("## Full-")
     verdicts = re.findall(r"\| \*\*(.*?)\*\* \|", text.split("<!-- section:", 1)[1].split("## Full-fidelity cost")[0])
     assert verdicts and set(verdicts) <= {"supported", "not supported", "undecided"}
@@ -83,9 +89,9 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
     undecided = [line for line in text.splitlines() if "| **undecided** |" in line]
     assert undecided and all(re.search(r"; same means and spread: .* at \d+x the replicas \|$", x) for x in undecided)
     assert "![split-k](figures-quick/split-k.png)" in text and "| **all** |" in text
-    assert "µs per step, CPU time of the runs)" in text  # load-independent costs
-    assert "Load average on the machine at the start and end of the invocations that ran it: " in text
-    assert text.count("Rows from code version 0.") == 3
+    assert "µs per step, CPU time of the runs)" in flat(text)  # load-independent costs
+    assert "Load average on the machine at the start and end of the invocations that ran it: " in flat(text)
+    assert flat(text).count("Rows from code version 0.") == 3
     assert text.count("Lost runs (Xi below 0.75 of the median of its point's replicas") == 3
     assert not (docs / "REPORT.md").exists()
 
@@ -96,7 +102,8 @@ def test_the_command_writes_rows_fresh_replicas_figures_and_the_report(tmp_path:
     assert len(wall["loads"]) == 2 and wall["wall_s"] == first_wall  # only invocations that ran count
     assert main([*args, "--figure", "memory", "--resume", "--workers", "2"]) == 0  # re-analysed on 2 workers: ran on 1
     assert json.loads((out / "memory" / "wall.json").read_text())["workers"] == 1
-    assert " on 1 worker, " in (docs / "REPORT-quick.md").read_text().split("## memory:")[1].split("## density:")[0]
+    memory_section = (docs / "REPORT-quick.md").read_text().split("## memory:")[1].split("## density:")[0]
+    assert " on 1 worker, " in flat(memory_section)
     assert (docs / "REPORT-quick.md").read_text().split("## memory:")[1][:300] == text.split("## memory:")[1][:300]
 
     full = ["reproduce", "--workers", "1", "--out", str(tmp_path / "full"), "--report", str(docs), "--seed", "4"]
@@ -126,7 +133,7 @@ def test_more_replicas_on_resume_add_runs_and_keep_the_rows_already_made(tmp_pat
     fresh_after = rows(out / "split-k" / "fresh" / "results.jsonl")
     assert fresh_after[: len(fresh_before)] == fresh_before  # an earlier fresh cell stays, even if no longer chosen
     text = (docs / "REPORT-quick.md").read_text()
-    assert "Mode **quick**: 4 points x 4 replicas (0..3)" in text
+    assert "Mode **quick**: 4 points x 4 replicas (0..3)" in flat(text)
     with (docs / "figures-quick" / "split-k.csv").open() as handle:
         assert {r["replicas"] for r in csv.DictReader(handle) if r["replicas_of"] == "grid"} == {"4"}
 
@@ -154,7 +161,7 @@ def test_more_replicas_at_chosen_points_join_their_cells_and_stay(tmp_path: Path
 
     assert replicas() == {("2", "2"): "2", ("2", "6"): "2", ("6", "2"): "4", ("6", "6"): "4"}
     text = (docs / "REPORT-quick.md").read_text()
-    assert "2 grid points have more replicas" in text and "fleet.k=6, fleet.k_fast=2 (4)" in text
+    assert "2 grid points have more replicas (`--at`; their counts are the CSV's `replicas` column)" in flat(text)
     assert main([*args, "--resume", "--at", "k=2,6", "--at", "k_fast=2", "--at-replicas", "3"]) == 0  # a second count
     assert replicas() == {("2", "2"): "3", ("2", "6"): "2", ("6", "2"): "4", ("6", "6"): "4"}
     assert main([*args, "--resume"]) == 0  # re-analysis without --at keeps the extra replicas
@@ -197,7 +204,7 @@ def test_more_fresh_replicas_at_chosen_held_out_cells_value_them_and_stay(tmp_pa
 
     assert replicas()["6", "6", "fresh"] == "5" and replicas()["2", "2", "fresh"] == "3"
     assert replicas()["6", "6", "grid"] == "2"
-    assert "1 held-out cells have more fresh replicas" in (docs / "REPORT-quick.md").read_text()
+    assert "1 held-out cells have more fresh replicas" in flat((docs / "REPORT-quick.md").read_text())
     assert main([*args, "--resume"]) == 0  # re-analysis without --at keeps them
     assert replicas()["6", "6", "fresh"] == "5"
     assert main([*args, "--resume", "--at", "k=6", "--at-fresh", "--at-replicas", "3"]) == 2  # not above the fresh 3

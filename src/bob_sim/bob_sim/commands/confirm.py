@@ -5,7 +5,9 @@ import sys
 from pathlib import Path
 
 from bob_interfaces.validation import check_int
+from bob_sim.experiments import figures as registry
 from bob_sim.experiments.confirmatory import analysis, design, run, summary
+from bob_sim.experiments.report import CONFIRMATORY, CONFIRMATORY_EXPLORATORY, figures_name, report_order, write_report
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -28,6 +30,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                            help="or exploratory rows (seed 0; repeatable): the same estimands on them")  # fmt: skip
     analysing.add_argument("--with-lost", action="store_true", help="keep the lost runs (the secondary estimand)")
     analysing.add_argument("--json", type=Path, metavar="FILE", help="also write the verdicts as JSON here")
+    analysing.add_argument(
+        "--report", type=Path, metavar="DIR",
+        help="write the verdicts into DIR's REPORT.md: with --rows its confirmatory section and figures/"
+        f"{CONFIRMATORY}, with --exploratory figures/{CONFIRMATORY_EXPLORATORY} (the summary's side by side)",
+    )  # fmt: skip
     covering = actions.add_parser("coverage", help="the coverage of the optimum estimator, simulated")
     covering.add_argument("--exploratory", type=Path, action="append", required=True, metavar="DIR")
     covering.add_argument("--datasets", type=int, default=1000, metavar="D", help="simulated datasets per window")
@@ -62,12 +69,19 @@ def handle(args: argparse.Namespace) -> int:
     lost, runs = analysis.lost_count(rows)
     print("\n".join(summary.table(results)))
     print(f"\n{summary.tallies(results)}; {lost} lost runs of {runs} ({'kept' if args.with_lost else 'left out'})")
+    about = {"rows": str(args.rows or [str(p) for p in args.exploratory]), "seeds": sorted({r["seed"] for r in rows}),
+             "versions": sorted({r["version"] for r in rows}), "lost": lost, "runs": runs,
+             "cpu_s": sum(r.get("cpu_s", 0.0) for r in rows), "with_lost": args.with_lost}  # fmt: skip
     if args.json:
-        versions = sorted({r["version"] for r in rows})
-        seeds = sorted({r["seed"] for r in rows})
-        summary.write(args.json, results, {"rows": str(args.rows or args.exploratory), "seeds": seeds,
-                                           "versions": versions, "lost": lost, "runs": runs,
-                                           "with_lost": args.with_lost})  # fmt: skip
+        summary.write(args.json, results, about)
+    if args.report:
+        name = CONFIRMATORY if args.rows else CONFIRMATORY_EXPLORATORY
+        summary.write(args.report / figures_name("full") / name, results, about)
+        sections = (
+            {"confirmatory": summary.section(results, analysis.verdicts(rows, lost=True), about)} if args.rows else {}
+        )
+        path = write_report(args.report, None, report_order(registry.names()), sections)
+        print(f"confirm: verdicts in {path}")
     return 0
 
 

@@ -10,7 +10,7 @@ from bob_interfaces.validation import ParameterError, check_int
 from bob_sim.experiments import figures as registry
 from bob_sim.experiments.campaign import More, chosen_points, cluster, plan_table, reproduce, what_more_decides
 from bob_sim.experiments.figure import REPLICAS, Figure
-from bob_sim.experiments.report import RunInfo, figures_name, write_report
+from bob_sim.experiments.report import RunInfo, figures_name, report_order, write_report
 from bob_sim.scenario.model import MAX_SEED
 from bob_sim.version import code_version
 
@@ -80,7 +80,7 @@ def handle(args: argparse.Namespace) -> int:
                        f"{workers} Dask workers", load, cores)  # fmt: skip
         for figure in chosen:
             text = reproduce(figure, mode, args.seed, out, report_dir, address, workers, args.resume, more)
-            path = write_report(report_dir, info, registry.names(), {figure.name: text})
+            path = write_report(report_dir, info, report_order(registry.names()), {figure.name: text})
             print(f"{figure.name}: {report_dir / figures_name(mode) / figure.name}.png, section in {path}", flush=True)
     return 0
 

@@ -23,7 +23,7 @@ from bob_sim.experiments.figure import FRESH_FIRST, Cell, Data, Figure, Settings
 from bob_sim.experiments.grid import parse_axis
 from bob_sim.experiments.lost import lost_runs
 from bob_sim.experiments.projection import at_points, with_projections
-from bob_sim.experiments.report import Timing, figures_name, section
+from bob_sim.experiments.report import Timing, figures_name, section, write_lost
 from bob_sim.experiments.statistics import LEVEL
 from bob_sim.experiments.sweep import MANIFEST, RowStore, plan, run_sweep
 from bob_sim.version import code_version
@@ -209,6 +209,7 @@ def reproduce(
     timing = Timing(wall, core_s, len(every), settings.steps, ran_on, "CPU" if cpu else "wall", tuple(loads), versions)
     judged = figure.distinct_runs(rows), figure.distinct_runs(fresh_rows)
     lost = lost_runs(judged[0], figure.keys) + lost_runs(judged[1], figure.keys)
+    write_lost(pictures / f"{figure.name}-lost.csv", figure, lost)
     extra = {p: c.replicas for p, c in choice.items() if c.replicas > settings.replicas}
     fresh_extra = {p: c.replicas for p, c in data.fresh.items() if c.replicas > settings.fresh}
     return section(figure, mode, found, timing, seed, len(held_out), (lost, sum(map(len, judged))), extra, fresh_extra)

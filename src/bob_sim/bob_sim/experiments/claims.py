@@ -104,19 +104,35 @@ class Claim:
     text: str
     verdict: Verdict
     numbers: str
+    tests: tuple[Comparison, ...] = ()
+    negated: bool = False  # the verdict is that of the opposite of the tests' claim
+
+    @property
+    def deciding(self) -> Comparison | None:
+        """The test that decides the tests' claim: the most contrary one where it is not supported, else the
+        weakest one (None without tests)."""
+        if not self.tests:
+            return None
+        own = self.verdict.negated() if self.negated else self.verdict
+        if own is Verdict.NOT_SUPPORTED:
+            level = 1 - (1 - LEVEL) / len(self.tests)
+            return min(self.tests, key=lambda t: t.quantity.interval(level)[1])
+        return min(self.tests, key=lambda t: t.quantity.interval(LEVEL)[0])
 
 
 def claim(text: str, tests: Sequence[Comparison], numbers: str = "") -> Claim:
     """A claim decided by its tests, its numbers followed by the tally."""
-    return Claim(text, decide(tests), "; ".join(filter(None, [numbers, tally(tests)])))
+    return Claim(text, decide(tests), "; ".join(filter(None, [numbers, tally(tests)])), tuple(tests))
 
 
 @dataclass
 class Findings:
-    """What a figure's check found: the claims with verdicts, and a markdown table of the key numbers."""
+    """What a figure's check found: the claims with verdicts, a markdown table of the key numbers (shown before
+    the verdicts) and any long table of details (shown after them)."""
 
     claims: list[Claim] = field(default_factory=list)
     table: list[str] = field(default_factory=list)
+    details: list[str] = field(default_factory=list)
 
 
 def fmt(quantity: Uncertain, digits: int = 3) -> str:

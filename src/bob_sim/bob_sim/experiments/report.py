@@ -7,14 +7,18 @@ one figure replaces its section and keeps the others. Each section carries its o
 replicas, and a machine-readable cost line.
 """
 
+import csv
+import dataclasses
 import json
 import os
 import re
+import textwrap
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Findings, Verdict, table
+from bob_sim.experiments import summary
+from bob_sim.experiments.claims import NEGLIGIBLE, SAME, Claim, Findings, Verdict, table
 from bob_sim.experiments.figure import FRESH_FIRST, Figure
 from bob_sim.experiments.lost import FLOOR, LOST_SHARE, LostRun
 from bob_sim.experiments.projection import FACTORS
@@ -95,7 +99,8 @@ def section(
 ) -> str:
     """The figure's section of the report; `lost` holds the lost runs and the number of distinct runs they are
     among; `extra` maps the grid points given more replicas (--at) to their count,
-    `fresh_extra` the held-out cells given more fresh ones (--at-fresh)."""
+    `fresh_extra` the held-out cells given more fresh ones (--at-fresh). Long lists (those points, the lost runs)
+    are left to the figure's CSV files; every paragraph is wrapped."""
     settings = figure.settings(mode == "quick")
     pictures = figures_name(mode)
     fixed = ", ".join(f"{k} = {v}" for k, v in figure.fixed.items())
@@ -111,28 +116,9 @@ def section(
         "valued."
         if held_out
         else ""
-    ) + _extra_text(figure, extra or {}, "grid points have more replicas", "--at")
-    fresh += _extra_text(figure, fresh_extra or {}, "held-out cells have more fresh replicas", "--at-fresh")
-    lines = [
-        f"## {figure.name}: {figure.title}",
-        "",
-        f"Mode **{mode}**: {len(settings.grid)} points x {settings.replicas} replicas "
-        f"(0..{settings.replicas - 1}), {settings.steps:,} steps per run, seed {seed}, scenario "
-        f"`{figure.scenario}` with {fixed or 'no changes'}. Grid: {grid_text(figure, mode == 'quick')}.{fresh}",
-        "",
-        f"![{figure.name}]({pictures}/{figure.name}.png)",
-        "",
-        f"Points (mean, standard error and {LEVEL:.0%} interval over replicas; grid and fresh): "
-        f"[{pictures}/{figure.name}.csv]({pictures}/{figure.name}.csv)",
-        "",
-        *found.table,
-        "",
-        "| claim of the paper | verdict | numbers |",
-        "|---|---|---|",
-        *(f"| {c.text} | **{c.verdict}** | {c.numbers} |" for c in found.claims),
-        "",
-        lost_text(figure, *lost),
-        "",
+    ) + _extra_text(extra or {}, "grid points have more replicas", "--at")
+    fresh += _extra_text(fresh_extra or {}, "held-out cells have more fresh replicas", "--at-fresh")
+    measured = (
         f"Measured: {timing.wall_s:.0f} s wall (summed over the invocations that ran to their end; one stopped "
         f"midway records none) on {timing.workers} worker{'s' if timing.workers != 1 else ''}, "
         f"{timing.core_s:.0f} core-s of simulation over {timing.runs} runs ({1e6 * per_step:.1f} µs per step, "
@@ -146,40 +132,83 @@ def section(
             if timing.loads
             else ""
         )
-        + f" Rows from code version {', '.join(timing.versions)}.",
+        + f" Rows from code version {', '.join(timing.versions)}."
+    )
+    lines = [
+        f"## {figure.name}: {figure.title}",
+        "",
+        wrap(
+            f"Mode **{mode}**: {len(settings.grid)} points x {settings.replicas} replicas "
+            f"(0..{settings.replicas - 1}), {settings.steps:,} steps per run, seed {seed}, scenario "
+            f"`{figure.scenario}` with {fixed or 'no changes'}. Grid: {grid_text(figure, mode == 'quick')}.{fresh}"
+        ),
+        "",
+        f"![{figure.name}]({pictures}/{figure.name}.png)",
+        "",
+        wrap(
+            f"Points (mean, standard error and {LEVEL:.0%} interval over replicas; grid and fresh; each point's "
+            f"replicas): [{pictures}/{figure.name}.csv]({pictures}/{figure.name}.csv)"
+        ),
+        "",
+        *found.table,
+        "",
+        "| claim | verdict | numbers |",
+        "|---|---|---|",
+        *(f"| {c.text} | **{c.verdict}** | {c.numbers} |" for c in found.claims),
+        "",
+        *([*found.details, ""] if found.details else []),
+        wrap(lost_text(figure, *lost)),
+        "",
+        wrap(measured),
         f"<!-- cost: {json.dumps(cost)} -->",
         f"<!-- verdicts: {json.dumps({v.value: sum(c.verdict is v for c in found.claims) for v in Verdict})} -->",
+        f"<!-- claims: {json.dumps([claim_record(c) for c in found.claims])} -->",
         "",
     ]
     return "\n".join(lines)
 
 
-def _extra_text(figure: Figure, extra: Mapping[tuple, int], what: str, option: str) -> str:
+def wrap(text: str, width: int = 120) -> str:
+    """A paragraph broken into lines of at most `width` characters (markdown renders it as one paragraph)."""
+    return textwrap.fill(text, width, break_long_words=False, break_on_hyphens=False)
+
+
+def claim_record(claim: Claim) -> dict:
+    """A claim's verdict and its deciding test (its quantity, 95% interval and label), for the summary's plot."""
+    test = claim.deciding
+    record = {"text": claim.text, "verdict": claim.verdict.value, "negated": claim.negated}
+    if test is not None:
+        low, high = test.quantity.interval(LEVEL)
+        record |= {"test": test.label, "value": test.quantity.value, "low": low, "high": high}
+    return record
+
+
+def _extra_text(extra: Mapping[tuple, int], what: str, option: str) -> str:
     if not extra:
         return ""
-    named = "; ".join(
-        ", ".join(f"{key}={value}" for key, value in figure.overrides(point).items()) + f" ({count})"
-        for point, count in extra.items()
-    )
     return (
-        f" {len(extra)} {what} (their count in brackets; `{option}`), chosen because tests on "
-        f"them were undecided: {named}. A second look at chosen points, which the {LEVEL:.0%} rule does not "
-        "correct for."
+        f" {len(extra)} {what} (`{option}`; their counts are the CSV's `replicas` column), chosen because tests on "
+        f"them were undecided: a second look at chosen points, which the {LEVEL:.0%} rule does not correct for."
     )
 
 
 def lost_text(figure: Figure, lost: Sequence[LostRun], runs: int) -> str:
-    """The lost runs named, with their Xi against their point's median."""
+    """How many runs were lost, and where they are listed."""
     text = (
         f"Lost runs (Xi below {LOST_SHARE:g} of the median of its point's replicas, at points above Xi = {FLOOR:g}; "
         f"see [LOST-RUNS.md](LOST-RUNS.md)): {len(lost) or 'none'} of {runs:,}"
     )
-    named = [
-        ", ".join(f"{key}={run.row[key]}" for key in figure.keys)
-        + f" replica {run.row['replica']} (Xi {run.row['xi']:.3f}, median {run.median:.3f})"
-        for run in lost
-    ]
-    return text + (": " + "; ".join(named) if named else "") + "."
+    return text + (f", listed in `{figure.name}-lost.csv` beside the points." if lost else ".")
+
+
+def write_lost(path: Path, figure: Figure, lost: Sequence[LostRun]) -> None:
+    """The lost runs as CSV: the point's values, the replica, its Xi and its point's median Xi."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow([*figure.keys, "replica", "xi", "median_xi"])
+        for run in lost:
+            writer.writerow([*(run.row[k] for k in figure.keys), run.row["replica"], run.row["xi"], run.median])
 
 
 def _inflated(clock: str) -> str:
@@ -187,16 +216,20 @@ def _inflated(clock: str) -> str:
 
 
 def header(info: RunInfo) -> str:
+    """How the report was last written: the command, mode, seed, code version and the machine's load."""
     other = "REPORT-quick.md (quick mode)" if info.mode == "full" else "REPORT.md (full fidelity)"
     busy = (
         "; other work shared the machine, so the measured times are pessimistic" if info.load > info.cores / 2 else ""
     )
     return "\n".join(
         [
-            "# Reproducing Kwa et al., heterogeneous swarms tracking evasive targets",
+            "## How this report was made",
             "",
-            f"Last written by: `{info.command}`. Each section is regenerated by the same command with its own "
-            "`--figure` and `--resume` (over complete rows that only re-analyses them).",
+            wrap(
+                f"Last written by: `{info.command}`. Each section is regenerated by the same command with its own "
+                "`--figure` and `--resume` (over complete rows that only re-analyses them); the rows are in `data/` "
+                "([data.md](data.md))."
+            ),
             "",
             f"- Mode of the last invocation: **{info.mode}** (each section states its own steps and replicas; "
             f"the paper runs 400,000 steps per point). The other mode's report is {other}.",
@@ -204,11 +237,22 @@ def header(info: RunInfo) -> str:
             f"- Code version: {info.version}",
             f"- Generated: {info.generated} on {info.workers}",
             f"- Load average when started: {info.load:.1f} on {info.cores} cores{busy}",
+            f"<!-- run: {json.dumps(dataclasses.asdict(info))} -->",
             "",
             METHODS,
             "",
         ]
     )
+
+
+TITLE = "# Reproducing Kwa et al., heterogeneous swarms tracking evasive targets\n\n"
+RUN = re.compile(r"<!-- run: (?P<json>\{.*?\}) -->")
+EXTRA_SECTIONS = ("factorial", "composition")  # written by their own commands, after the figures
+
+
+def report_order(figures: Sequence[str]) -> list[str]:
+    """The order of the report's sections: the confirmatory test, the figures, then the further studies."""
+    return ["confirmatory", *figures, *EXTRA_SECTIONS]
 
 
 _MULTIPLES = ", ".join(f"{f}x" for f in FACTORS[:-1]) + f" or {FACTORS[-1]}x"
@@ -286,12 +330,19 @@ def cost_section(costs: dict[str, dict], bench: dict | None) -> str:
     return "\n".join(lines)
 
 
-def write_report(directory: Path, info: RunInfo, order: list[str], new_sections: dict[str, str]) -> Path:
-    """Merge `new_sections` into the mode's report in `directory` (keeping other figures' sections, in `order`)."""
-    path = directory / report_name(info.mode)
-    sections = {}
+def write_report(directory: Path, info: RunInfo | None, order: list[str], new_sections: dict[str, str]) -> Path:
+    """Merge `new_sections` into the mode's report in `directory` (keeping other sections, in `order`), and write
+    the summary (full mode) and its forest plot. Without `info` the header keeps the last invocation's."""
+    path = directory / report_name(info.mode if info else "full")
+    sections, old = {}, ""
     if path.exists():
-        sections = {m["name"]: m["body"] for m in SECTION.finditer(path.read_text())}
+        old = path.read_text()
+        sections = {m["name"]: m["body"] for m in SECTION.finditer(old)}
+    if info is None:
+        stored = RUN.search(old)
+        if stored is None:
+            raise ValueError(f"{path} has no record of how it was made: write it with bob-sim reproduce first")
+        info = RunInfo(**json.loads(stored["json"]))
     sections.update(new_sections)
     ordered = {name: sections[name] for name in order if name in sections}
     costs = {n: json.loads(m["json"]) for n, body in ordered.items() if (m := COST.search(body))}
@@ -300,5 +351,21 @@ def write_report(directory: Path, info: RunInfo, order: list[str], new_sections:
     bench = json.loads(bench_path.read_text()) if bench_path.exists() else None
     body = "".join(f"<!-- section: {name} -->\n{text}" for name, text in ordered.items())
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(header(info) + glance(verdicts) + body + "<!-- end -->\n\n" + cost_section(costs, bench))
+    top = ""
+    if info.mode == "full":
+        pictures = directory / figures_name(info.mode)
+        claims = summary.section_claims(ordered)
+        confirmatory, same = (_json(pictures / name) for name in (CONFIRMATORY, CONFIRMATORY_EXPLORATORY))
+        summary.forest(claims, confirmatory, same, pictures / "forest.png")
+        top = summary.summary(claims, confirmatory, same, figures_name(info.mode)) + "\n"
+    text = TITLE + top + header(info) + glance(verdicts) + body + "<!-- end -->\n\n" + cost_section(costs, bench)
+    path.write_text(text)
     return path
+
+
+CONFIRMATORY = "confirmatory.json"  # the confirmatory verdicts (bob-sim confirm analyse --report)
+CONFIRMATORY_EXPLORATORY = "confirmatory-exploratory.json"  # the same tests on the exploratory rows
+
+
+def _json(path: Path) -> dict | None:
+    return json.loads(path.read_text()) if path.exists() else None

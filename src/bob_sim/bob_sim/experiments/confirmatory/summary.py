@@ -2,6 +2,7 @@
 
 import json
 import math
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -55,3 +56,40 @@ def write(path: Path, results: Sequence[Result], about: dict) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     payload = {**about, "tallies": tallies(results), "claims": records(results)}
     path.write_text(json.dumps(payload, indent=1, default=float) + "\n")
+
+
+def section(results: Sequence[Result], with_lost: Sequence[Result], about: dict) -> str:
+    """The report's confirmatory section: what ran, every claim's verdict and tests, and the claims whose verdict
+    changes when the lost runs are kept (the secondary estimand)."""
+    changed = [(a, b) for a, b in zip(results, with_lost, strict=True) if a.verdict != b.verdict]
+    counts = tallies(results)
+    lines = [
+        "## confirmatory: the paper's claims, pre-registered",
+        "",
+        textwrap.fill(
+            f"The run fixed in [PREREGISTRATION.md](PREREGISTRATION.md), analysed once: {about['runs']:,} runs of "
+            f"400,000 steps (`data/confirmatory/`), seed {', '.join(map(str, about['seeds']))}, code version "
+            f"{', '.join(about['versions'])}, {about['cpu_s'] / 3600:.1f} core-hours of CPU in the rows. "
+            f"{about['lost']} runs were lost (Xi below 3/4 of their configuration's median) and are left out of the "
+            "means; the count of each claim's tests that hold, go against it or stay undecided is in the tests "
+            "column. Effects are relative (log ratios shown as percentages).",
+            120,
+        ),
+        "",
+        *table(results),
+        "",
+        f"Tally: {', '.join(f'{n} {v}' for v, n in counts.items())}.",
+        "",
+        textwrap.fill(
+            "With the lost runs kept in the means: "
+            + (
+                "; ".join(f"{a.id} {a.verdict} -> {b.verdict}" for a, b in changed)
+                if changed
+                else "no verdict changes."
+            ),
+            120,
+        ),
+        f"<!-- verdicts: {json.dumps(counts)} -->",
+        "",
+    ]
+    return "\n".join(lines)

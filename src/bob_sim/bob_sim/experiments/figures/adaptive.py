@@ -16,6 +16,8 @@ import math
 from pathlib import Path
 from typing import NamedTuple
 
+import numpy as np
+
 from bob_sim.experiments import plots
 from bob_sim.experiments.claims import Comparison, Findings, claim, composition, fmt, table
 from bob_sim.experiments.figure import QUICK_STEPS, Cell, Data, Figure, Settings
@@ -161,11 +163,57 @@ def check(data: Data[Point]) -> Findings:
                 f"better in {wins}, worse in {losses}, within noise in {len(beat[rule, g]) - wins - losses} "
                 f"of {len(beat[rule, g])}",
             ))  # fmt: skip
-    found.table = [*by_departure(ratios), "", *table(
+    found.table = baselines(data, best)
+    found.details = [*by_departure(ratios), "", *table(
         ["condition", "group", "best fixed k", "Ξ best k (fresh)", f"Ξ k={PRESET_K} (fresh)",
          *(f"Ξ {rule} (fresh)" for rule in RULES), *(f"{rule} / best" for rule in RULES)], rows,
     )]  # fmt: skip
     return found
+
+
+def single_k(data: Data[Point], best: dict[Condition, Point]) -> int:
+    """The one fixed k best over the tuning conditions: the highest mean of Xi(k) / Xi(the condition's best k), on
+    the grid's runs (the smaller k on ties)."""
+
+    def mean_share(k: int) -> float:
+        shares = [data.choice[Point(*c, "none", k)].xi.value / data.choice[best[c]].xi.value
+                  for c in TUNING if c in best]  # fmt: skip
+        return sum(shares) / len(shares)
+
+    return max(FIXED_K, key=lambda k: (mean_share(k), -k))
+
+
+def policies(data: Data[Point], best: dict[Condition, Point]) -> dict[str, tuple[str, dict[Condition, Cell]]]:
+    """Every way of setting k, with how it is set and its Xi cell in each condition: the oracle that knows each
+    condition's best fixed k (valued on fresh runs), the one fixed k best over the tuning conditions (on the grid's
+    runs), the preset's k and each adaptive rule (fresh runs). A rule added to RULES gets its row."""
+    k = single_k(data, best)
+    found = {
+        "oracle": ("each condition's best fixed k, chosen on the grid's runs",
+                   {c: data.fresh[b] for c, b in best.items()}),
+        f"k = {k} everywhere": ("the one fixed k best over the 12 tuning conditions (grid runs)",
+                                {c: data.choice[Point(*c, "none", k)] for c in best}),
+        f"k = {PRESET_K} everywhere": ("the preset's k", {c: data.fresh[Point(*c, "none", PRESET_K)] for c in best}),
+    }  # fmt: skip
+    for rule in RULES:
+        found[f"`{rule}`"] = ("adaptive rule, each buoy its own k", {c: data.fresh[Point(*c, rule, PRESET_K)]
+                                                                     for c in best})  # fmt: skip
+    return found
+
+
+def baselines(data: Data[Point], best: dict[Condition, Point]) -> list[str]:
+    """Per policy and group of conditions: how many reach GOAL of the oracle's Xi, the smallest and the mean share."""
+    oracle = {c: data.fresh[b].xi.value for c, b in best.items()}
+    rows = []
+    for name_, (how, cells) in policies(data, best).items():
+        row = [name_, how]
+        for g in (*GROUPS, "all"):
+            shares = [cells[c].xi.value / oracle[c] for c in best if g in ("all", group(c)) and oracle[c]]
+            row.append(f"{sum(s >= GOAL for s in shares)} of {len(shares)}; {min(shares):.2f}; "
+                       f"{sum(shares) / len(shares):.3f}" if shares else "-")  # fmt: skip
+        rows.append(row)
+    header = ["policy", "how k is set", *(f"{g}: >= {GOAL:.2f}; min; mean" for g in (*GROUPS, "all"))]
+    return table(header, rows)
 
 
 def by_departure(ratios: dict[tuple[str, str], list[tuple[float, bool]]]) -> list[str]:
@@ -186,23 +234,31 @@ def _share(wins: int, total: int) -> Estimate:
 
 
 def plot(data: Data[Point], found: Findings, title: str, path: Path) -> None:
+    """Per group of conditions, each policy's Xi as a share of the oracle's (one dot per condition, the bar its
+    median), against the goal of 95%."""
     best = best_per(data.choice, condition, fixed)
-    ordered = sorted(best, key=lambda c: (GROUPS.index(group(c)), SUITE[c], c.fast, c.targets))
-    figure, (ax,) = plots.canvas(1, title, width=18.0, height=5.5)
-    top = GOAL
-    labels = ("best fixed k", f"k = {PRESET_K}", *RULES)
-    width = 0.8 / len(labels)
-    for index, label in enumerate(labels):
-        cells: list[Cell] = [data.fresh[valued(c, best[c])[index]] for c in ordered]
-        xs = [i + (index - (len(labels) - 1) / 2) * width for i in range(len(ordered))]
-        ratio = [c.xi.value / data.fresh[best[o]].xi.value if data.fresh[best[o]].xi.value else 0.0
-                 for c, o in zip(cells, ordered, strict=True)]  # fmt: skip
-        ax.bar(xs, ratio, width=width, color=plots.COLOURS[index], label=label)
-        top = max(top, *ratio)
-    ax.axhline(GOAL, color="black", linewidth=0.8, linestyle="--")
-    ax.set_xticks(range(len(ordered)), [name(c) for c in ordered], rotation=90, fontsize=4)
-    ax.set(ylabel="Ξ / Ξ of the best fixed k (fresh replicas)", ylim=(0, 1.05 * max(top, 1.1)))
-    ax.legend(fontsize=7)
+    oracle = {c: data.fresh[b].xi.value for c, b in best.items()}
+    chosen = {n: cells for n, (_, cells) in policies(data, best).items() if n != "oracle"}
+    figure, axes = plots.canvas(len(GROUPS), title, width=3.8, height=3.6)
+    rng = np.random.default_rng(0)  # the dots' horizontal jitter only
+    for ax, g in zip(axes, GROUPS, strict=True):
+        conditions = [c for c in best if group(c) == g and oracle[c]]
+        for index, cells in enumerate(chosen.values()):
+            shares = np.array([cells[c].xi.value / oracle[c] for c in conditions])
+            xs = index + rng.uniform(-0.18, 0.18, shares.size)
+            ax.plot(xs, shares, marker="o", markersize=3, linestyle="none", alpha=0.6,
+                    color=plots.COLOURS[index % len(plots.COLOURS)])  # fmt: skip
+            ax.plot([index - 0.3, index + 0.3], [np.median(shares)] * 2, color="black", linewidth=1.5)
+        ax.axhline(GOAL, color="black", linewidth=0.8, linestyle="--")
+        ax.axhline(1.0, color="grey", linewidth=0.8)
+        ax.set_xticks(range(len(chosen)), [label.strip("`") for label in chosen], rotation=30, ha="right")
+        ax.set_title(f"{g}: {len(conditions)} conditions", fontsize=9)
+        ax.grid(axis="y", alpha=0.3)
+    low = min(min(ax.get_ylim()[0] for ax in axes), 0.9)
+    high = max(ax.get_ylim()[1] for ax in axes)
+    for ax in axes:
+        ax.set_ylim(low, high)
+    axes[0].set_ylabel("Ξ / Ξ of the oracle (- - 95%)")
     plots.save(figure, path)
 
 

@@ -80,7 +80,7 @@ def plot_curves(
     xi_ax.set(xlabel=plots.T_MEM, ylabel=plots.XI, title=plots.FRESH_NOTE)
     xi_ax.title.set_fontsize(7)
     theta_ax.set(xlabel=plots.T_MEM, ylabel=plots.THETA)
-    xi_ax.legend(fontsize=8)
+    theta_ax.legend(fontsize=8, loc="lower right")  # where both figures' Theta curves leave room
     plots.save(figure, path)
 
 

@@ -18,7 +18,6 @@ RANGES = [1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0]  # and unlimited
 LOSSES = [0.1, 0.3, 0.5, 0.7, 0.9]
 SIGMAS = [0.1, 0.25, 0.5, 1.0, 2.0]
 DETECTIONS = [0.9, 0.7, 0.5, 0.3]
-UNLIMITED = 50.0  # where an unlimited range is drawn on the range axis
 
 
 class Point(NamedTuple):
@@ -40,7 +39,7 @@ class Axis(NamedTuple):
 
 
 AXES = (
-    Axis("radio_range", [None, *reversed(RANGES)], "radio range r_c (model units; right: unlimited)", "shrinks"),
+    Axis("radio_range", [None, *reversed(RANGES)], "radio range r_c (model units)", "shrinks"),
     Axis("loss", [0.0, *LOSSES], "beacon loss p", "rises"),
     Axis("pose_sigma", [0.0, *SIGMAS], "own-position noise σ_p (model units)", "rises"),
     Axis("p_detect", [1.0, *DETECTIONS], "detection probability", "falls"),
@@ -83,7 +82,7 @@ def check(data: Data[Point]) -> Findings:
         found.claims.append(
             claim(f"Xi falls as the {axis.label.split(' (')[0]} {axis.falls}.", tests, "; ".join(numbers))
         )
-    found.table = table(["option", "value", "swarm", "Ξ", "Θ"], rows)
+    found.details = table(["option", "value", "swarm", "Ξ", "Θ"], rows)
     return found
 
 
@@ -92,18 +91,24 @@ def _shown(value: object) -> str:
 
 
 def plot(data: Data[Point], found: Findings, title: str, path: Path) -> None:
+    """Xi (solid) and Theta (dotted) along each option; on the range axis the unlimited range, which has no place
+    on it, is a horizontal line at its value for each swarm."""
     figure, axes = plots.canvas(4, title, width=3.6)
     for ax, axis in zip(axes, AXES, strict=True):
         for index, fast in enumerate(SWARMS):
             xs, cells = curve(data, fast, axis)
-            where = [UNLIMITED if x is None else x for x in xs]
-            style = {"color": plots.COLOURS[index], "label": composition(fast)}
-            plots.band(ax, where, [c.xi for c in cells], **style)
-            plots.band(ax, where, [c.theta for c in cells], linestyle=":", **style)
+            colour = plots.COLOURS[index]
+            if axis.field == "radio_range":
+                for cell, style in ((cells[0].xi, "--"), (cells[0].theta, (0, (1, 3)))):
+                    ax.axhline(cell.value, color=colour, linewidth=0.8, linestyle=style)
+                xs, cells = xs[1:], cells[1:]  # the unlimited range is the first value
+            plots.band(ax, xs, [c.xi for c in cells], color=colour, label=composition(fast))
+            plots.band(ax, xs, [c.theta for c in cells], color=colour, linestyle=":")
         ax.set(xlabel=axis.label, ylabel="Ξ (solid), Θ (dotted)")
         if axis.field == "radio_range":
             ax.set_xscale("log")
-    axes[0].legend(fontsize=7)
+            ax.set_title("horizontal lines: no range limit", fontsize=8)
+    axes[1].legend(fontsize=7, loc="lower left")
     plots.save(figure, path)
 
 

@@ -108,7 +108,7 @@ def _beats(text: str, a: Point, commons: list[Point], value: Callable[[Point], E
         f"difference {fmt(value(a) - value(best))}; against each of the {len(commons)} common cells: {tally(tests)}"
     )
     verdict = decide(tests)
-    return Claim(text, verdict.negated() if negated else verdict, numbers)
+    return Claim(text, verdict.negated() if negated else verdict, numbers, tuple(tests), negated)
 
 
 def plot(data: Data[Point], result: Result, title: str, path: Path) -> None:
