@@ -23,7 +23,7 @@ from bob_sim.scenario import load_scenario
 
 
 def fleet(out: Path, *args: str) -> dict:
-    command = [sys.executable, "-m", "bob_sim.ros.fleet.orchestrator", *args, "--out", str(out), "--json"]
+    command = [sys.executable, "-m", "bob_sim.ros.fleet.cli", *args, "--out", str(out), "--json"]
     done = subprocess.run(command, capture_output=True, text=True, timeout=3600)
     if not done.stdout.strip():
         raise SystemExit(f"bob-fleet {' '.join(args)} failed:\n{done.stderr[-3000:]}")

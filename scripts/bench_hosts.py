@@ -25,7 +25,7 @@ from pathlib import Path
 
 
 def fleet_command(out: Path, *args: str) -> list[str]:
-    return [sys.executable, "-m", "bob_sim.ros.fleet.orchestrator", *args, "--out", str(out), "--json"]
+    return [sys.executable, "-m", "bob_sim.ros.fleet.cli", *args, "--out", str(out), "--json"]
 
 
 def result_of(done: subprocess.CompletedProcess | tuple[str, str], args: list[str]) -> dict:

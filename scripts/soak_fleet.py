@@ -20,7 +20,7 @@ PER_PROCESS = (1, 5, 10)
 
 def start(out: Path, n: int, per: int, seed: int, args: argparse.Namespace) -> dict:
     command = [
-        sys.executable, "-m", "bob_sim.ros.fleet.orchestrator", "--agents", str(n), "--k", "4", "--arena", "12",
+        sys.executable, "-m", "bob_sim.ros.fleet.cli", "--agents", str(n), "--k", "4", "--arena", "12",
         "--steps", str(args.steps), "--seed", str(seed), "--agents-per-process", str(per), "--tolerate-lost",
         "--startup-timeout", str(args.startup_timeout), "--out", str(out), "--json",
     ]  # fmt: skip

@@ -20,7 +20,7 @@ from bob_interfaces import topics
 from bob_interfaces.beacon import BeaconRow, beacon_values
 from bob_interfaces.ros import messages, qos
 from bob_interfaces.steps import StepClock
-from bob_sim.ros.fleet.orchestrator import main as fleet_main
+from bob_sim.ros.fleet.cli import main as fleet_main
 from bob_sim.ros.recorder.bag import BagWriter, bag_qos
 from bob_sim.ros.recorder.node import beacon_step, header_ns, modes_values, recorded_topics
 from bob_sim.version import code_version

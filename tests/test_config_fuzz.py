@@ -21,7 +21,7 @@ from bob_interfaces.validation import INT64_MAX, ParameterError, one_line
 from bob_sim import cli
 from bob_sim.commands import run as run_command
 from bob_sim.experiments.grid import MAX_POINTS, parse_axis, points
-from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.fleet import cli as fleet_cli
 from bob_sim.scenario import Scenario, load_scenario
 from bob_sim.scenario.loading import default_config, read_config
 from bob_sim.scenario.model import SECTIONS, scenario_from_dict
@@ -396,10 +396,10 @@ FLEET_FLAGS = [*SCENARIO_FLAGS, "--mode", "--rate", "--domain-id", "--timeout", 
 def test_bob_fleet_refuses_bad_arguments_before_starting_anything(extra: list[str]) -> None:
     recorder = Recorder()
     with tempfile.TemporaryDirectory() as tmp, pytest.MonkeyPatch.context() as patch:
-        patch.setattr(orchestrator, "FleetRun", recorder.fleet)  # no fleet starts, whatever the arguments
+        patch.setattr(fleet_cli, "FleetRun", recorder.fleet)  # no fleet starts, whatever the arguments
         out = Path(tmp) / "out"
         argv = [*SMALL, *extra, "--out", str(out)]
-        code, stdout, stderr = invoke(orchestrator.main, argv)
+        code, stdout, stderr = invoke(fleet_cli.main, argv)
         if code == 0:
             assert len(recorder.scenarios) == 1
             assert_valid(recorder.scenarios[0])

@@ -35,7 +35,7 @@ def test_a_bad_namespace_is_refused_naming_the_allowed_form(bad: str) -> None:
 
 
 def test_bob_fleet_exits_2_for_a_bad_namespace_before_starting_anything(tmp_path: Path) -> None:
-    fleet = [sys.executable, "-m", "bob_sim.ros.fleet.orchestrator"]
+    fleet = [sys.executable, "-m", "bob_sim.ros.fleet.cli"]
     run = [*fleet, "--namespace", "9lives", "--out", str(tmp_path / "run")]
     done = subprocess.run(run, capture_output=True, text=True, timeout=120)
     assert done.returncode == 2

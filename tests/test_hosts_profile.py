@@ -47,15 +47,15 @@ def test_the_subnet_is_sized_from_the_fleet_and_every_host_has_its_own_address()
 
 
 def test_hosts_netns_without_root_or_with_a_view_is_refused_naming_the_option(monkeypatch, capsys) -> None:
-    from bob_sim.ros.fleet import netns, orchestrator
+    from bob_sim.ros.fleet import cli, netns
 
     small = ["--agents", "2", "--k", "1", "--steps", "5", "--hosts", "netns"]
     monkeypatch.setattr(netns.os, "geteuid", lambda: 1000)
-    assert orchestrator.main(small) == 2
+    assert cli.main(small) == 2
     assert "--hosts" in capsys.readouterr().err
     monkeypatch.setattr(netns.os, "geteuid", lambda: 0)
     monkeypatch.setattr(netns.shutil, "which", lambda _name: "/usr/sbin/ip")
-    assert orchestrator.main([*small, "--view"]) == 2
+    assert cli.main([*small, "--view"]) == 2
     assert "--view" in capsys.readouterr().err
-    assert orchestrator.main([*small, "--transport", "builtin-shm"]) == 2
+    assert cli.main([*small, "--transport", "builtin-shm"]) == 2
     assert "--transport" in capsys.readouterr().err

@@ -25,7 +25,7 @@ setup(
     entry_points={
         "console_scripts": [
             "bob-sim = bob_sim.cli:main",
-            "bob-fleet = bob_sim.ros.fleet.orchestrator:main",
+            "bob-fleet = bob_sim.ros.fleet.cli:main",
             "bob-world = bob_sim.ros.world_node.node:main",
             "bob-agent-host = bob_sim.ros.fleet.agent_host:main",
             "bob-markers = bob_sim.ros.viewers.markers:main",

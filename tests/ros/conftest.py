@@ -24,7 +24,7 @@ def pytest_collection_modifyitems(items) -> None:
 
 
 def fleet_command(*args: str) -> list[str]:
-    return [PY, "-m", "bob_sim.ros.fleet.orchestrator", *args]
+    return [PY, "-m", "bob_sim.ros.fleet.cli", *args]
 
 
 def logs_of(run_dir: Path) -> str:
@@ -92,15 +92,15 @@ def batch_result(overrides: dict) -> BatchSimulation:
 
 def run_fleet_as(fleet_class: type, argv: list[str], **kwargs) -> tuple[int, object]:
     """Run a FleetRun subclass in this process with bob-fleet's options; (status, run)."""
-    from bob_sim.ros.fleet import options, orchestrator
+    from bob_sim.ros.fleet import cli, layout
+    from bob_sim.ros.fleet.dds_profile import MAX_PARTICIPANTS
+    from bob_sim.ros.fleet.domain import DomainLease
 
-    args = orchestrator.build_parser().parse_args(argv)
-    options.check_options(args)
-    lease = orchestrator.DomainLease()
+    scenario, options = cli.prepare(argv)
+    lease = DomainLease()
     try:
-        scenario = orchestrator.scenario_from(args)
-        ids = lease.participant_ids(len(orchestrator.process_names(scenario, args)), orchestrator.MAX_PARTICIPANTS)
-        fleet = fleet_class(scenario, args, lease.domain_id, ids, lease, **kwargs)
+        ids = lease.participant_ids(len(layout.plan(scenario, options)), MAX_PARTICIPANTS)
+        fleet = fleet_class(scenario, options, lease.domain_id, ids, lease, **kwargs)
         return fleet.run(), fleet
     finally:
         lease.release()

@@ -11,10 +11,20 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import PY, batch_result, domain_env, kill_mid_run, process_gone, run_fleet, start_fleet, wait_for_json
+from conftest import (
+    PY,
+    batch_result,
+    domain_env,
+    kill_mid_run,
+    process_gone,
+    run_fleet,
+    run_fleet_as,
+    start_fleet,
+    wait_for_json,
+)
 
 from bob_sim.engine.batch import BatchSimulation
-from bob_sim.ros.fleet import orchestrator, processes
+from bob_sim.ros.fleet import processes, run
 from bob_sim.scenario import load_scenario
 
 MIXED = ["--agents", "16", "--fast", "5", "--k", "4", "--k-fast", "3", "--targets", "2", "--arena", "10"]
@@ -84,16 +94,9 @@ def test_handshake_waits_for_a_late_node(tmp_path: Path, monkeypatch: pytest.Mon
             threading.Timer(3.0, os.kill, (child.pid, signal.SIGCONT)).start()
         return child
 
-    monkeypatch.setattr(orchestrator, "spawn", spawn)
-    args = orchestrator.build_parser().parse_args(
-        ["--agents", "4", "--k", "2", "--arena", "8", "--steps", "150", "--out", str(tmp_path / "run"), "--json"]
-    )
-    scenario = orchestrator.scenario_from(args)
-    lease = orchestrator.DomainLease()
-    try:
-        assert orchestrator.FleetRun(scenario, args, lease.domain_id).run() == 0
-    finally:
-        lease.release()
+    monkeypatch.setattr(run, "spawn", spawn)
+    argv = ["--agents", "4", "--k", "2", "--arena", "8", "--steps", "150", "--out", str(tmp_path / "run"), "--json"]
+    assert run_fleet_as(run.FleetRun, argv)[0] == 0
     result = json.loads((tmp_path / "run" / "run.json").read_text())
     # the world is normally ready 0.3 s after its own start; bob_1 wakes 3 s after its spawn
     assert result["ok"] and result["startup_s"] >= 2.0 and result["dead_nodes"] == []

@@ -11,7 +11,7 @@ import pytest
 from conftest import run_fleet
 
 from bob_sim.engine.batch import BatchSimulation
-from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.fleet import cli
 from bob_sim.scenario import load_scenario
 from bob_sim.scenario.shortcuts import overrides_from
 
@@ -48,7 +48,7 @@ def test_a_lockstep_fleet_equals_the_batch_engine_with_the_option(tmp_path: Path
     args = [*FLEETS[name], "--steps", str(STEPS), "--seed", "11"]
     result = run_fleet(tmp_path / "run", *args, "--record-trajectory")
     assert result["ok"] and result["dead_nodes"] == []
-    parsed = orchestrator.build_parser().parse_args(args)
+    parsed = cli.build_parser().parse_args(args)
     scenario = load_scenario(parsed.scenario, overrides_from(parsed))
     recorded = np.load(tmp_path / "run" / "trajectory.npz")["positions"]
     sim = BatchSimulation(scenario, replicas=1)

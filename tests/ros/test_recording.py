@@ -18,7 +18,7 @@ from rosbags.typesys import Stores, get_typestore
 
 from bob_interfaces import topics
 from bob_metrics.metrics import TrackingMetrics
-from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.fleet.run import FleetRun
 from bob_sim.ros.recorder.bag import bag_qos
 from bob_sim.ros.recorder.node import recorded_topics
 
@@ -111,7 +111,7 @@ def test_a_recorded_bag_holds_every_step_and_reproduces_the_metrics(tmp_path: Pa
     assert info["messages"] == sum(len(records) for records in bag.values())
 
 
-def frozen_at_start(node: str, resumed: list[float]) -> type[orchestrator.FleetRun]:
+def frozen_at_start(node: str, resumed: list[float]) -> type[FleetRun]:
     """A FleetRun whose `node` process (recorder or metrics) is stopped for 3 s right after spawning;
     `resumed` gets the time it runs again."""
 
@@ -119,7 +119,7 @@ def frozen_at_start(node: str, resumed: list[float]) -> type[orchestrator.FleetR
         resumed.append(time.time())
         os.kill(pid, signal.SIGCONT)
 
-    class Frozen(orchestrator.FleetRun):
+    class Frozen(FleetRun):
         def start(self, params: Path) -> None:
             super().start(params)
             pid = getattr(self, node).pid
@@ -198,7 +198,7 @@ def test_a_killed_recorder_loses_only_what_was_not_yet_committed(tmp_path: Path)
 def test_an_mcap_recording_holds_every_step_and_reads_with_an_independent_reader(tmp_path: Path) -> None:
     run_dir = tmp_path / "run"
     argv = [*SMALL, "--steps", "100", "--seed", "2", "--storage", "mcap", "--out", str(run_dir), "--json"]
-    assert run_fleet_as(orchestrator.FleetRun, argv)[0] == 0
+    assert run_fleet_as(FleetRun, argv)[0] == 0
     result = json.loads((run_dir / "run.json").read_text())
     assert result["ok"] and result["bag"]["complete"]
     storage = run_dir / "bag" / "bag.mcap"

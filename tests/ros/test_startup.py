@@ -9,8 +9,8 @@ from pathlib import Path
 
 from conftest import PY, process_gone, run_fleet, run_fleet_as, start_fleet, wait_for_json
 
-from bob_sim.ros.fleet import orchestrator, processes, shm_files
-from bob_sim.ros.fleet.dds_profile import profile_xml
+from bob_sim.ros.fleet import processes, run, shm_files
+from bob_sim.ros.fleet.dds_profile import MAX_PARTICIPANTS, profile_xml
 
 SMALL = ["--agents", "3", "--k", "2", "--arena", "8"]
 
@@ -69,9 +69,9 @@ def test_a_node_with_matched_endpoints_that_hears_nothing_fails_the_start_up(tmp
             command = [PY, str(Path(__file__).parent / "deaf_agent.py"), *command[3:]]
         return processes.spawn(name, command, *rest)
 
-    monkeypatch.setattr(orchestrator, "spawn", spawn)
+    monkeypatch.setattr(run, "spawn", spawn)
     argv = [*SMALL, "--steps", "50", "--startup-timeout", "8", "--out", str(tmp_path / "run"), "--json"]
-    status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+    status, _ = run_fleet_as(run.FleetRun, argv)
     result = json.loads((tmp_path / "run" / "run.json").read_text())
     assert status == 1 and result["steps"] == 0
     assert result["failure"] == "not ready in time: bob_1"
@@ -92,9 +92,9 @@ def test_a_process_stalled_at_start_up_is_started_again_once_and_the_run_complet
             command = [PY, str(Path(__file__).parent / "stall_once.py"), str(tmp_path / "stalled"), *command]
         return processes.spawn(name, command, *rest)
 
-    monkeypatch.setattr(orchestrator, "spawn", spawn)
+    monkeypatch.setattr(run, "spawn", spawn)
     argv = [*SMALL, "--steps", "20", "--startup-timeout", "40", "--out", str(tmp_path / "run"), "--json"]
-    status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+    status, _ = run_fleet_as(run.FleetRun, argv)
     result = json.loads((tmp_path / "run" / "run.json").read_text())
     assert status == 0 and result["ok"] and result["steps"] == 20
     assert [(r["process"], r["reason"]) for r in result["startup_respawns"]] == [("bob_1", "not ready")]
@@ -103,8 +103,8 @@ def test_a_process_stalled_at_start_up_is_started_again_once_and_the_run_complet
     # Started again with a participant id no process of the run had: the highest one, far from the ports
     # of its first id (0..5 are the run's six processes).
     profile = (tmp_path / "run" / "dds" / "bob_1.xml").read_text()
-    assert result["startup_respawns"][0]["participant"] == orchestrator.MAX_PARTICIPANTS - 1
-    assert f"<participantID>{orchestrator.MAX_PARTICIPANTS - 1}<" in profile
+    assert result["startup_respawns"][0]["participant"] == MAX_PARTICIPANTS - 1
+    assert f"<participantID>{MAX_PARTICIPANTS - 1}<" in profile
 
 
 def test_processes_waiting_for_an_unborn_port_are_started_again_and_the_port_removed(tmp_path, monkeypatch) -> None:
@@ -119,10 +119,10 @@ def test_processes_waiting_for_an_unborn_port_are_started_again_and_the_port_rem
             command = [PY, *stall, *command]
         return processes.spawn(name, command, *rest)
 
-    monkeypatch.setattr(orchestrator, "spawn", spawn)
+    monkeypatch.setattr(run, "spawn", spawn)
     argv = [*SMALL, "--steps", "20", "--startup-timeout", "40", "--out", str(tmp_path / "run"), "--json"]
     try:
-        status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+        status, _ = run_fleet_as(run.FleetRun, argv)
         assert not port.exists()
     finally:
         port.unlink(missing_ok=True)
@@ -142,10 +142,10 @@ def test_a_world_stuck_before_it_reports_fails_the_run_instead_of_hanging_it(tmp
             command = [PY, "-c", "import time; time.sleep(600)"]
         return processes.spawn(name, command, *rest)
 
-    monkeypatch.setattr(orchestrator, "spawn", spawn)
-    monkeypatch.setattr(orchestrator, "WORLD_REPORT_GRACE_S", 2.0)
+    monkeypatch.setattr(run, "spawn", spawn)
+    monkeypatch.setattr(run, "WORLD_REPORT_GRACE_S", 2.0)
     argv = [*SMALL, "--steps", "50", "--startup-timeout", "3", "--out", str(tmp_path / "run"), "--json"]
-    status, _ = run_fleet_as(orchestrator.FleetRun, argv)
+    status, _ = run_fleet_as(run.FleetRun, argv)
     result = json.loads((tmp_path / "run" / "run.json").read_text())
     assert status == 1 and result["steps"] == 0 and not result["ok"]
     assert result["failure"].startswith("the world reported neither ready nor a failed start-up within")

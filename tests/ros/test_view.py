@@ -15,7 +15,7 @@ from rosbags.typesys import Stores, get_typestore
 from view_checks import changed_pixels, drawn_buoys, frozen
 
 from bob_interfaces import events, topics
-from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.fleet.run import FleetRun
 
 AGENTS = 8
 
@@ -36,7 +36,7 @@ def watch_twice(url: str, profile: Path, out: dict) -> None:
         browser.close()
 
 
-class ViewedFleet(orchestrator.FleetRun):
+class ViewedFleet(FleetRun):
     """bob-fleet --view, with the page watched in a thread from the view's URL event while the fleet runs."""
 
     def __init__(self, *args, profile: Path, **kwargs) -> None:

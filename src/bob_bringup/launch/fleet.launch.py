@@ -28,24 +28,22 @@ from launch.events import Shutdown
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-# name: (default, description, the bob-fleet option it sets). An empty value is not passed on: bob-fleet's
-# own default applies (its options are defined once, in bob_sim.ros.fleet). A launch starts 10 buoys by default.
-ARGUMENTS = {
+# Scenario shortcuts, name: (default, description, the bob-fleet option it sets). An empty value is not passed
+# on: the scenario's (or bob-fleet's) own default applies. A launch starts 10 buoys by default.
+SCENARIO = {
     "agents": ("10", "number of buoys N", "--agents"),
     "fast": ("", "how many of the N are fast BoB-1 buoys (empty: the scenario's)", "--fast"),
     "targets": ("", "number of targets J (empty: the scenario's)", "--targets"),
     "k": ("", "topological neighbours of a slow buoy (empty: the scenario's)", "--k"),
     "steps": ("", "steps to run (empty: bob-fleet's default)", "--steps"),
-    "mode": ("", "lockstep or realtime (empty: bob-fleet's default, lockstep)", "--mode"),
-    "rate": ("", "realtime: steps per second (empty: bob-fleet's default)", "--rate"),
     "seed": ("", "run seed (empty: the scenario's)", "--seed"),
     "scenario": ("", "preset name or scenario YAML file (empty: bob-fleet's default, evasive)", "--scenario"),
     "arena": ("", "arena side L (empty: the scenario's)", "--arena"),
-    "out": ("", "run directory (empty: results/fleet-<time>-d<domain>)", "--out"),
-    "namespace": ("", "fleet namespace NS: every node and topic under /NS (empty: none)", "--namespace"),
 }
+# bob-fleet's own options that a launch passes on, declared with their facts in bob_sim.ros.fleet.options
+# (default empty: bob-fleet's default applies).
+FLEET = ("mode", "rate", "namespace", "out", "record_trajectory")
 TRANSPORTS = ("caller", "profile")
-FLAGS = {"record_trajectory": ("false", "save every step's positions to <out>/trajectory.npz", "--record-trajectory")}
 
 
 def is_true(name: str, context) -> bool:
@@ -54,20 +52,21 @@ def is_true(name: str, context) -> bool:
 
 
 def fleet_options(context) -> list[str]:
-    options = []
-    for name, (_, _, option) in ARGUMENTS.items():
+    from bob_sim.ros.fleet.options import launch_argv
+
+    argv = []
+    for name, (_, _, option) in SCENARIO.items():
         value = LaunchConfiguration(name).perform(context)
         if value:
-            options += [option, value]
-    for name, (_, _, option) in FLAGS.items():
-        if is_true(name, context):
-            options.append(option)
-    return options
+            argv += [option, value]
+    for name in FLEET:
+        argv += launch_argv(name, LaunchConfiguration(name).perform(context))
+    return argv
 
 
 def launch_fleet(context):
     from bob_interfaces import topics
-    from bob_sim.ros.fleet.inputs import launch_profiles, write_fleet_inputs  # the launch file's bob_sim imports
+    from bob_sim.ros.fleet.inputs import launch_profiles, write_fleet_inputs
     from bob_sim.ros.fleet.processes import default_spawn_gap
 
     transport = LaunchConfiguration("transport").perform(context)  # one of TRANSPORTS (the argument's choices)
@@ -109,9 +108,12 @@ def launch_fleet(context):
 
 
 def generate_launch_description() -> LaunchDescription:
-    declared = [
-        DeclareLaunchArgument(name, default_value=default, description=text)
-        for name, (default, text, _) in {**ARGUMENTS, **FLAGS}.items()
+    from bob_sim.ros.fleet.options import OPTIONS
+
+    declared = [DeclareLaunchArgument(n, default_value=d, description=text) for n, (d, text, _) in SCENARIO.items()]
+    declared += [
+        DeclareLaunchArgument(name, default_value="", description=f"{OPTIONS[name].help} (empty: bob-fleet's default)")
+        for name in FLEET
     ]
     markers = DeclareLaunchArgument("markers", default_value="false", description="publish /swarm/markers for RViz")
     repulsion = DeclareLaunchArgument(

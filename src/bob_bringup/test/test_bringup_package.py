@@ -9,7 +9,7 @@ import yaml
 from bob_interfaces import topics
 from bob_interfaces.ros import messages
 from bob_interfaces.ros.messages import StepClock
-from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.fleet import cli, options
 from bob_sim.ros.viewers import markers
 from bob_sim.viewing.frames import FrameAssembler
 
@@ -36,14 +36,14 @@ def declared(path: Path) -> set[str]:
 
 def test_every_fleet_launch_argument_is_a_bob_fleet_option_and_its_default_is_accepted() -> None:
     fleet = PACKAGE / "launch" / "fleet.launch.py"
-    arguments, flags = assigned(fleet, "ARGUMENTS"), assigned(fleet, "FLAGS")
-    assert {"agents", "fast", "targets", "k", "steps", "mode", "rate", "seed"} <= set(arguments)
-    argv = [item for default, _, option in arguments.values() if default for item in (option, default)]
-    argv += [option for _, _, option in flags.values()]
-    parsed = vars(orchestrator.build_parser().parse_args(argv))  # exits (fails) on an unknown option
-    assert parsed["agents"] == int(arguments["agents"][0]) and parsed["record_trajectory"]
-    assert arguments["steps"][0] == arguments["mode"][0] == ""  # not restated: bob-fleet's own defaults apply
-    assert parsed["mode"] == "lockstep"
+    scenario, own = assigned(fleet, "SCENARIO"), assigned(fleet, "FLEET")
+    assert {"agents", "fast", "targets", "k", "steps", "seed"} <= set(scenario) and {"mode", "rate"} <= set(own)
+    argv = [item for default, _, option in scenario.values() if default for item in (option, default)]
+    argv += options.launch_argv("record_trajectory", "true") + options.launch_argv("mode", "")
+    parsed = vars(cli.build_parser().parse_args(argv))  # exits (fails) on an unknown option
+    assert parsed["agents"] == int(scenario["agents"][0]) and parsed["record_trajectory"]
+    assert scenario["steps"][0] == ""  # not restated: bob-fleet's own defaults apply
+    assert parsed["mode"] == "lockstep" and set(own) <= set(options.OPTIONS)
 
 
 def test_the_buoy_launch_declares_its_arguments() -> None:

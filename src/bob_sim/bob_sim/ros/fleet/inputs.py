@@ -8,26 +8,22 @@ same parameters as `bob-fleet` with the same options.
 import os
 from pathlib import Path
 
-from bob_sim.ros.fleet import files, options, orchestrator
+from bob_sim.ros.fleet import cli, files
 from bob_sim.ros.fleet.dds_profile import PROFILES_VARIABLE, segment_bytes, write_profile
-from bob_sim.ros.world_node import settings
+from bob_sim.ros.fleet.run import run_directory
 from bob_sim.scenario import Scenario
-from bob_sim.scenario.shortcuts import scenario_from
 
 
 def write_fleet_inputs(argv: list[str]) -> tuple[Path, Path, Scenario]:
     """Parse `argv` as bob-fleet options and write the run's inputs; (run directory, params.yaml, scenario).
 
     Raises ParameterError (or exits 2, as argparse does) for bad options."""
-    args = orchestrator.build_parser().parse_args(argv)
-    if args.steps is None:
-        args.steps = orchestrator.DEFAULT_STEPS
-    scenario = settings.check_fleet(scenario_from(args))
-    run = orchestrator.FleetRun(scenario, args, int(os.environ.get("ROS_DOMAIN_ID", "0")))
-    recorder = options.recorder_parameters(args)
-    nodes = files.node_parameters(scenario, run.settings, run.dir, args.record, recorder, run.fleet)
-    params = files.write_fleet_inputs(scenario, run.dir, nodes)
-    return run.dir, params, scenario
+    scenario, options = cli.prepare(argv)
+    run_dir = run_directory(options, int(os.environ.get("ROS_DOMAIN_ID", "0")))
+    nodes = files.node_parameters(
+        scenario, options.world_settings(), run_dir, options.record, options.recorder_parameters(), options.namespace
+    )
+    return run_dir, files.write_fleet_inputs(scenario, run_dir, nodes), scenario
 
 
 def launch_profiles(run_dir: Path, names: list[str], scenario: Scenario) -> dict[str, dict[str, str]]:
