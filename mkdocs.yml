@@ -60,4 +60,5 @@ nav:
       - Lost runs: LOST-RUNS.md
       - Split k: SPLIT-K.md
       - "Pre-registration: the confirmatory test": PREREGISTRATION.md
+      - "The data: result rows": data.md
   - Benchmarks: benchmarks.md
