@@ -1,9 +1,8 @@
-"""The chain rehearsed in a running fleet: every buoy runs its agent, GPS, sensor and drive bridges and gate
-(bob_sim.ros.buoy_host), the world's drivers giving it NavSatFix, Imu and body-frame contacts and taking its
-body-frame drive command. The fleet equals the plain chain (bob_sim.engine.chain) bit for bit, and so the
-reference engine up to the conversion error.
-
-Until bob-fleet has a `--drivers sim` option, a FleetRun here starts buoy hosts where it starts agents."""
+"""The chain rehearsed in a running fleet (`bob-fleet --drivers sim`): every buoy runs its agent, GPS, sensor
+and drive bridges and gate (bob_sim.ros.buoy_host), the world's drivers giving it NavSatFix, Imu and
+body-frame contacts and taking its body-frame drive command. The fleet equals the plain chain
+(bob_sim.engine.chain) bit for bit, and so the reference engine up to the conversion error; its failsafes
+hold in running fleets."""
 
 import json
 import threading
@@ -12,52 +11,26 @@ from pathlib import Path
 
 import numpy as np
 import rclpy
-from conftest import run_fleet_as, wait_for_json
+from conftest import run_fleet, run_fleet_as, start_fleet, wait_for_json
+from geometry_msgs.msg import PoseArray
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import SetBool
 
 from bob_buoy.geodesy import Datum
+from bob_buoy.geofence import Geofence
 from bob_sim.engine.chain import ChainWorld
 from bob_sim.engine.reference import ReferenceWorld
-from bob_sim.ros.fleet import orchestrator
+from bob_sim.ros.fleet import commands
+from bob_sim.ros.fleet.run import FleetRun
 from bob_sim.scenario import load_scenario
-
-AGENT_PROGRAMS = ("bob_agent.ros.node", "bob_sim.ros.fleet.agent_host")
-
-
-class WithSimDrivers(orchestrator.FleetRun):
-    """bob-fleet with a buoy host (bob_sim.ros.buoy_host.host) for each agent process; `gate_rate` > 0 lets
-    each gate send its overrides on its own (realtime)."""
-
-    gate_rate = 0.0
-    geofence: tuple[float, ...] = ()  # [lat0, lon0, ...] of every gate
-
-    def on_host(self, name: str, command: list[str]) -> list[str]:
-        if len(command) > 2 and command[1] == "-m" and command[2] in AGENT_PROGRAMS:
-            ros = command.index("--ros-args")
-            ids = [i for group in self.groups for i in group if orchestrator.group_name(group) == name]
-            host = ["--ids", ",".join(map(str, ids))] + ["--namespace", self.fleet] * bool(self.fleet)
-            args, rest = [], command[ros:]
-            while rest:  # the ROS arguments less a single agent's `-r __ns:=...`
-                if rest[0] == "-r" and rest[1].startswith("__ns:="):
-                    rest = rest[2:]
-                else:
-                    args, rest = [*args, rest[0]], rest[1:]
-            host += ["--gate-rate", str(self.gate_rate)]
-            host += [f"--geofence={','.join(map(repr, self.geofence))}"] * bool(self.geofence)
-            command = [command[0], "-m", "bob_sim.ros.buoy_host.host", *host, *args]
-        return super().on_host(name, command)
 
 
 def test_a_fleet_of_whole_buoys_equals_the_plain_chain_bit_for_bit(tmp_path: Path) -> None:
     agents, steps = 20, 150
     run_dir = tmp_path / "run"
-    argv = ["--agents", str(agents), "--k", "3", "--arena", "10", "--steps", str(steps), "--seed", "3",
-            "--record-trajectory", "--out", str(run_dir), "--json"]  # fmt: skip
-    status, _ = run_fleet_as(WithSimDrivers, argv)
-    assert status == 0, (run_dir / "logs").is_dir() and sorted(p.name for p in (run_dir / "logs").iterdir())
-    result = json.loads((run_dir / "run.json").read_text())
-    assert result["dead_nodes"] == [] and result["steps"] == steps
+    result = run_fleet(run_dir, "--drivers", "sim", "--agents", str(agents), "--k", "3", "--arena", "10", "--steps",
+                       str(steps), "--seed", "3", "--record-trajectory")  # fmt: skip
+    assert result["dead_nodes"] == [] and result["steps"] == steps and result["drivers"] == "sim"
     recorded = np.load(run_dir / "trajectory.npz")["positions"]
     scenario = load_scenario("evasive", {"agents": agents, "k": 3, "arena": 10.0, "steps": steps, "seed": 3})
     chain, reference = ChainWorld(scenario, Datum(0.0, 0.0)), ReferenceWorld(scenario)
@@ -78,12 +51,22 @@ class Operator:
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node("operator", context=self.context)
         self.step = 0
+        self.positions: list[list[tuple[float, float]]] = []  # /swarm/agents, as received
         self.node.create_subscription(Clock, "/clock", self.on_clock, 10)
+        self.node.create_subscription(PoseArray, "/swarm/agents", self.on_agents, 100)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
 
     def on_clock(self, msg: Clock) -> None:
         self.step = msg.clock.sec
+
+    def on_agents(self, msg: PoseArray) -> None:
+        self.positions.append([(p.position.x, p.position.y) for p in msg.poses])
+
+    def moving(self, among: tuple[int, ...]) -> int:
+        """The buoy of `among` that moved most over the last ten snapshots."""
+        recent = np.array(self.positions[-10:])
+        return max(among, key=lambda i: float(np.abs(recent[:, i] - recent[0, i]).max()))
 
     def wait_for_step(self, step: int, timeout: float = 120.0) -> int:
         deadline = time.monotonic() + timeout
@@ -113,10 +96,10 @@ def still(positions: np.ndarray, first: int, last: int) -> bool:
 def test_faults_in_a_running_fleet_gps_lost_hold_all_and_release_emergency_stop(tmp_path: Path, monkeypatch) -> None:
     """A realtime fleet of 4 whole buoys: buoy 0's GPS stops (its gate holds it, the fleet goes on); an
     operator holds every buoy through its gate's service (the fleet stops) and releases them (it moves
-    again); an emergency stop of buoy 1 stops it alone."""
+    again); an emergency stop of a moving buoy stops it alone."""
     run_dir, steps = tmp_path / "run", 260
-    argv = ["--agents", "4", "--k", "2", "--arena", "8", "--steps", str(steps), "--seed", "2", "--mode", "realtime",
-            "--rate", "10", "--record-trajectory", "--out", str(run_dir), "--json"]  # fmt: skip
+    argv = ["--drivers", "sim", "--agents", "4", "--k", "2", "--arena", "8", "--steps", str(steps), "--seed", "2",
+            "--mode", "realtime", "--rate", "10", "--record-trajectory"]  # fmt: skip
     actions: dict[str, int] = {}
     monkeypatch.setenv("FASTDDS_BUILTIN_TRANSPORTS", "SHM")  # as the fleet's processes
 
@@ -140,52 +123,61 @@ def test_faults_in_a_running_fleet_gps_lost_hold_all_and_release_emergency_stop(
             operator.wait_for_step(140)
             actions["release"] = min([operator.call(f"/bob_{i}/gate/hold", False) for i in range(4)])
             operator.wait_for_step(180)
-            actions["estop"] = operator.call("/bob_1/gate/estop", True)
+            actions["stopped"] = operator.moving((1, 2, 3))
+            actions["estop"] = operator.call(f"/bob_{actions['stopped']}/gate/estop", True)
         return actions
 
-    fleet = WithSimDrivers
-    fleet.gate_rate = 2.0
     thread = threading.Thread(target=operate)
     thread.start()
-    status, _ = run_fleet_as(fleet, argv)
+    fleet = start_fleet(run_dir, *argv)
+    _, err = fleet.communicate(timeout=600)
     thread.join(timeout=120)
-    assert status == 0 and set(actions) == {"gps_off", "hold", "release", "estop"}, actions
+    assert fleet.returncode == 0 and set(actions) == {"gps_off", "hold", "release", "stopped", "estop"}, (
+        actions, err[-2000:])  # fmt: skip
     positions = np.load(run_dir / "trajectory.npz")["positions"][:, :4]  # (steps, buoys, 2)
     result = json.loads((run_dir / "run.json").read_text())
     assert result["dead_nodes"] == [] and result["steps"] == steps
     gps_off, hold, release, estop = (actions[k] for k in ("gps_off", "hold", "release", "estop"))
     margin = 10  # steps (1 s here) for a command to reach the world
-    stale = gps_off + 30 + margin  # the gate's pose_timeout_s: 3 steps... of sim time, 3 s
+    stale = gps_off + 30 + margin  # the gate's pose_timeout_s is 3 s of sim time (3 steps): room to spare
     assert not still(positions[:, 0], gps_off - 20, gps_off)  # buoy 0 moved, then its GPS stopped ...
     assert still(positions[:, 0], min(stale, hold), steps)  # ... and it holds to the end
     for i in (1, 2, 3):
         assert not still(positions[:, i], gps_off, hold)  # the fleet goes on without buoy 0
         assert still(positions[:, i], hold + margin, release)  # held by the operator
-    assert any(not still(positions[:, i], release + margin, estop) for i in (2, 3))  # released: it moves again
-    assert not still(positions[:, 1], release + margin, estop)
-    assert still(positions[:, 1], estop + margin, steps)  # the emergency stop of buoy 1
-    assert any(not still(positions[:, i], estop + margin, steps) for i in (2, 3))  # the others go on
+    assert any(not still(positions[:, i], release + margin, estop) for i in (1, 2, 3))  # released: they move again
+    stopped = actions["stopped"]  # a buoy that was moving
+    assert not still(positions[:, stopped], estop - 10, estop)
+    assert still(positions[:, stopped], estop + margin, steps)  # the emergency stop
+    others = [i for i in (1, 2, 3) if i != stopped]
+    assert any(not still(positions[:, i], estop + margin, steps) for i in others)  # the others go on
 
 
-class Fenced(WithSimDrivers):
-    """Every gate fenced to the square of side 4 m about the datum (the arena is 8 m wide)."""
-
-    SQUARE = ((-2.0, -2.0), (2.0, -2.0), (2.0, 2.0), (-2.0, 2.0))
-    geofence = tuple(v for corner in SQUARE for v in Datum(0.0, 0.0).to_geodetic(*corner))
+SQUARE = ((-2.0, -2.0), (2.0, -2.0), (2.0, 2.0), (-2.0, 2.0))  # m about the datum (0, 0); the arena is 8 m wide
 
 
-def test_a_buoy_outside_its_geofence_returns_inside_ignoring_its_agent(tmp_path: Path) -> None:
+def fenced(command):
+    """bob-fleet's command lines with every buoy host's gates fenced to SQUARE."""
+    fence = ",".join(repr(v) for corner in SQUARE for v in Datum(0.0, 0.0).to_geodetic(*corner))
+
+    def with_fence(*args, **kwargs) -> list[str]:
+        line = command(*args, **kwargs)
+        return [*line[:3], f"--geofence={fence}", *line[3:]] if line[2] == commands.BUOY_HOST else line
+
+    return with_fence
+
+
+def test_a_buoy_outside_its_geofence_returns_inside_ignoring_its_agent(tmp_path: Path, monkeypatch) -> None:
     """Buoys start anywhere in an 8 m arena with a 4 m geofence: each one outside is brought back inside by its
     gate at the gate's return speed, and none strays far outside again while its agent pushes it out."""
-    from bob_buoy.geofence import Geofence
-
     run_dir, steps = tmp_path / "run", 120
-    argv = ["--agents", "4", "--k", "2", "--arena", "8", "--steps", str(steps), "--seed", "2", "--record-trajectory",
-            "--out", str(run_dir), "--json"]  # fmt: skip
-    status, _ = run_fleet_as(Fenced, argv)
+    argv = ["--drivers", "sim", "--agents", "4", "--k", "2", "--arena", "8", "--steps", str(steps), "--seed", "2",
+            "--record-trajectory", "--out", str(run_dir), "--json"]  # fmt: skip
+    monkeypatch.setattr(commands, "command", fenced(commands.command))
+    status, _ = run_fleet_as(FleetRun, argv)
     assert status == 0
     positions = np.load(run_dir / "trajectory.npz")["positions"][:, :4]
-    fence = Geofence(Fenced.SQUARE)
+    fence = Geofence(SQUARE)
     depth = np.array([[fence.depth(tuple(p)) for p in row] for row in positions])  # (steps, buoys)
     assert (depth[0] < 0).any(), depth[0]  # some buoy starts outside: the test bites
     for i in range(4):

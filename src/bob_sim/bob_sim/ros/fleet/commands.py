@@ -24,6 +24,8 @@ PROGRAMS = {
 }
 AGENT = "bob_agent.ros.node"  # a buoy alone in its process
 AGENT_HOST = "bob_sim.ros.fleet.agent_host"  # several buoys in one process
+BUOY_HOST = "bob_sim.ros.buoy_host.host"  # whole buoys with simulated drivers (--drivers sim)
+GATE_RATE_HZ = 1.0  # realtime --drivers sim: each gate sends its override once a step of sim time on its own
 
 
 def command(process: Planned, options: FleetOptions, params: Path, scenario_file: Path) -> list[str]:
@@ -41,6 +43,10 @@ def command(process: Planned, options: FleetOptions, params: Path, scenario_file
     ros = ["--ros-args", "--params-file", str(params)]
     if kind is Kind.TARGET:
         return [*python, PROGRAMS[kind], *ros, *remaps, "-r", f"__ns:={topics.target_namespace(process.ids[0], fleet)}"]
+    if kind is Kind.AGENTS and options.drivers == "sim":
+        host = ["--ids", ",".join(map(str, process.ids))] + ["--namespace", fleet] * bool(fleet)
+        rate = GATE_RATE_HZ if options.mode == "realtime" else 0.0  # lockstep: the gates answer the agents only
+        return [*python, BUOY_HOST, *host, "--gate-rate", str(rate), *ros, *remaps]
     if kind is Kind.AGENTS and len(process.ids) == 1:
         return [*python, AGENT, *ros, *remaps, "-r", f"__ns:={topics.buoy_namespace(process.ids[0], fleet)}"]
     if kind is Kind.AGENTS:

@@ -22,6 +22,7 @@ from bob_sim.ros.world_node.settings import WorldSettings
 DEFAULT_STEPS = 2000  # a fleet run's steps unless --steps (or the scenario file's run.steps via --set) says
 TRANSPORTS = ("profile", "builtin-shm")
 HOSTS = ("single", "netns")
+DRIVERS = ("none", "sim")
 STORAGES = ("sqlite3", "mcap")  # the bag storages of --record (bob_sim.ros.recorder.bag maps them to rosbags' plugins)
 WORLD = params_of(WorldSettings)
 SHARED = ("mode", "rate", "timeout", "startup_timeout", "record_trajectory")  # the options that are world settings
@@ -69,6 +70,12 @@ class FleetOptions:
         None, "seconds between two process starts (default: 0 with the per-process profiles, whose explicit "
         f"participant ids leave nothing to race on; {SPAWN_GAP_S} with --transport builtin-shm)", "S",
         unit="s", kind=float, optional=True, low=0.0, high=10.0,
+    )  # fmt: skip
+    drivers: str = option(
+        "none", "none: the world speaks to each agent in its own terms (pose, detections, cmd_vel in map); sim: "
+        "every buoy runs its whole chain (GPS, sensor and drive bridges and the safety gate, bob_buoy) and the "
+        "world plays its GPS (NavSatFix about the datum 0, 0), IMU, contact sensor and drive (bob_sim.ros.buoy_host)",
+        choices=DRIVERS,
     )  # fmt: skip
     tolerate_lost: bool = option(
         False, "accept a run in which nodes were lost while their processes were alive (default: exit 1)"

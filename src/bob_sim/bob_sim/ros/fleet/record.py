@@ -110,6 +110,7 @@ def result(
         "processes": len(supervision.children),
         "shm_files_cleaned": len(teardown.shm_files),
         "hosts": options.hosts,
+        "drivers": options.drivers,
         "namespaces_cleaned": teardown.namespaces,
         "agents_per_process": max(len(ids) for ids in agent_groups(scenario.agents, options.agents_per_process)),
         "spawn_gap_s": options.spawn_gap_s,
