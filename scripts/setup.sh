@@ -18,7 +18,7 @@ shared_dir() {
   fi
 }
 cli_tools="$(shared_dir)/tools/ros2cli"
-packages=(interfaces/bob_interfaces src/bob_agent src/bob_target src/bob_metrics src/bob_sim)
+packages=(interfaces/bob_interfaces src/bob_agent src/bob_target src/bob_metrics src/bob_sim src/bob_buoy)
 python=${PYTHON:-python3}
 
 stamp_of() {
@@ -62,6 +62,11 @@ setup_cli() {
       "$(grep "^ros-jazzy-${msgs//_/-}==" "$root/scripts/requirements.txt")" >> "$cli/ros2cli-install.log" 2>&1 \
       || fail "pip install of $msgs into $cli failed (log: $cli/ros2cli-install.log)"
   done
+  # bob_buoy's launch-time dependency (buoy.launch.py checks the buoy's YAML, geofence in metres included),
+  # as rosdep installs python3-pymap3d beside a ROS install.
+  "$cli/bin/python" -c "import pymap3d" 2>/dev/null \
+    || "$cli/bin/python" -m pip install -q --disable-pip-version-check "$(grep '^pymap3d==' "$root/scripts/requirements.txt")" \
+      >> "$cli/ros2cli-install.log" 2>&1 || fail "pip install of pymap3d into $cli failed (log: $cli/ros2cli-install.log)"
 }
 
 setup_chromium() {

@@ -7,11 +7,13 @@
   <maintainer email="bob@example.org">BoB team</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>bob_interfaces</exec_depend>
   <exec_depend>bob_agent</exec_depend>
+  <exec_depend>bob_buoy</exec_depend>
   <exec_depend>bob_target</exec_depend>
   <exec_depend>bob_metrics</exec_depend>
   <exec_depend>bob_sim</exec_depend>

@@ -9,7 +9,12 @@ stamps in the future or older than `beacon_max_age` steps, senders outside the f
 metres on every topic (pose, detections, beacon and inbox rows, cmd_vel in m/s) and model units inside,
 the scale being `metres_per_unit` (1.0 in simulation, where every conversion is exact). Time is the
 step of ROS-time stamps only: in event mode the buoy's own pose stamps define the current step; in
-timer mode the node passes the step of its ROS clock (sim time in simulation) to `tick`.
+timer mode (on a buoy) the node passes its ROS clock (sim time in simulation) with every input and to
+`tick`: a stamp is judged against the clock when it arrives (after it: `future`), and each tick
+perceives at the step of the clock with the newest pose that has arrived (its stamp at or before the
+tick), so the timer's phase against the GPS never decides which fixes count. A pose older than
+`pose_timeout_s` at a tick is a lost GPS: the agent does not step (the gate holds the buoy) and its
+diagnostics say so; an inbox silent for `inbox_timeout_s` leaves it deciding alone, and it says so.
 """
 
 import math
@@ -49,6 +54,11 @@ class Rules:
                                    "model and the metres of every topic (pose, detections, beacon and inbox rows, "
                                    "cmd_vel)", unit="m", low=0.0, low_open=True)  # fmt: skip
     seconds_per_step: float = field_of(SECONDS_PER_STEP)
+    pose_timeout_s: float = param(3.0, "timer mode: a newest pose older than this at a tick is a lost GPS: no "
+                                  "step until a fresh one (the gate holds the buoy)", unit="s", low=0.0,
+                                  low_open=True)  # fmt: skip
+    inbox_timeout_s: float = param(5.0, "timer mode: an inbox silent for longer than this leaves the agent deciding "
+                                   "alone (it says so on /diagnostics)", unit="s", low=0.0, low_open=True)  # fmt: skip
     timed: bool = False  # step on `tick` (rate > 0) instead of on each pose + detections pair
 
     def __post_init__(self) -> None:
@@ -90,7 +100,11 @@ class AgentCore:
         self.rejected = Rejections()
         self.inputs = StepAssembly(("pose", "detections"), self.rejected)  # event mode
         self.now: int | None = None  # the latest step known (pose stamps, or the clock in timer mode)
-        self.latest_pose: tuple[int, float, float] | None = None  # timer mode
+        self.latest_pose: tuple[int, float, float] | None = None  # timer mode: stamp (ns), x, y
+        self.first_tick: int | None = None  # timer mode: the clock (ns) of the first tick
+        self.inbox_heard: int | None = None  # timer mode: the clock (ns) when the last inbox arrived
+        self.pose_timeout_ns = round(rules.pose_timeout_s * 1e9)
+        self.inbox_timeout_ns = round(rules.inbox_timeout_s * 1e9)
         self.fresh_detections: list[tuple[float, float]] | None = None  # timer mode: newest since the last step
         self.mode: int | None = None
 
@@ -133,20 +147,43 @@ class AgentCore:
             self.reject(f"{kind}_{error.reason}")
             return None
 
-    def _timed_stamp_ok(self, kind: str, step: int, newest: int | None) -> bool:
-        """Timer mode: not after the clock, not before `newest`."""
-        if self.now is not None and step > self.now:
+    def _timed_stamp_ok(self, kind: str, ns: int, clock_ns: int | None, older: bool) -> bool:
+        """Timer mode: a stamp not after the clock when it arrives (the node always gives the clock), and not
+        `older` than what is held."""
+        if clock_ns is not None and ns > clock_ns:
             self.reject(f"{kind}_future")
             return False
-        if newest is not None and step < newest:
+        if older:
             self.reject(f"{kind}_stale")
             return False
         return True
 
+    # ---- timer mode's state ----
+
+    def pose_age_ns(self, clock_ns: int) -> int | None:
+        """How old the newest pose is at `clock_ns` (None before any)."""
+        return None if self.latest_pose is None else clock_ns - self.latest_pose[0]
+
+    def gps_lost(self, clock_ns: int) -> bool:
+        """Timer mode: no pose yet after the first tick, or the newest older than pose_timeout_s."""
+        age = self.pose_age_ns(clock_ns)
+        return (self.first_tick is not None) if age is None else age > self.pose_timeout_ns
+
+    def inbox_age_ns(self, clock_ns: int) -> int | None:
+        return None if self.inbox_heard is None else clock_ns - self.inbox_heard
+
+    def alone(self, clock_ns: int) -> bool:
+        """Timer mode: no inbox for longer than inbox_timeout_s (or none yet since the first tick)."""
+        if not self.rules.timed or self.first_tick is None:
+            return False
+        since = self.first_tick if self.inbox_heard is None else self.inbox_heard
+        return self.inbox_heard is None or clock_ns - since > self.inbox_timeout_ns
+
     # ---- inputs ----
 
-    def on_pose(self, ns: int, frame: str, x: float, y: float) -> list[Output]:
-        """The buoy's own position (metres in `frame`), stamped `ns` nanoseconds of ROS time."""
+    def on_pose(self, ns: int, frame: str, x: float, y: float, clock_ns: int | None = None) -> list[Output]:
+        """The buoy's own position (metres in `frame`), stamped `ns` nanoseconds of ROS time; timer mode:
+        `clock_ns` is the ROS clock when it arrived."""
         scale, exact = self.rules.metres_per_unit, not self.rules.timed
         got = self._read("pose", lambda: readings.position(ns, frame, x, y, self.clock, scale, exact))
         if got is None:
@@ -157,12 +194,14 @@ class AgentCore:
             return []
         if not self.rules.timed:
             return self._assemble(step, "pose", (x, y))
-        if self._timed_stamp_ok("pose", step, self.latest_pose[0] if self.latest_pose else None):
-            self.latest_pose = (step, x, y)
+        older = self.latest_pose is not None and ns < self.latest_pose[0]
+        if self._timed_stamp_ok("pose", ns, clock_ns, older):
+            self.latest_pose = (ns, x, y)
         return []
 
-    def on_detections(self, ns: int, frame: str, points: Sequence[Point]) -> list[Output]:
-        """The targets the buoy's sensors see (metres in `frame`), stamped `ns`."""
+    def on_detections(self, ns: int, frame: str, points: Sequence[Point], clock_ns: int | None = None) -> list[Output]:
+        """The targets the buoy's sensors see (metres in `frame`), stamped `ns`; timer mode: `clock_ns` is the
+        ROS clock when they arrived."""
         scale, exact = self.rules.metres_per_unit, not self.rules.timed
         got = self._read("detections", lambda: readings.positions(ns, frame, points, self.clock, scale, exact))
         if got is None:
@@ -173,7 +212,7 @@ class AgentCore:
             return []
         if not self.rules.timed:
             return self._assemble(step, "detections", points)
-        if self._timed_stamp_ok("detections", step, self.perceived):
+        if self._timed_stamp_ok("detections", ns, clock_ns, self.perceived is not None and step < self.perceived):
             self.fresh_detections = points
         return []
 
@@ -189,12 +228,15 @@ class AgentCore:
         metres = self.rules.metres_per_unit
         return scaled_row(row, lambda v: v * metres)
 
-    def on_inbox(self, data: Sequence[float]) -> list[Output]:
+    def on_inbox(self, data: Sequence[float], clock_ns: int | None = None) -> list[Output]:
         """Hear the inbox's usable rows (`data`: rows of FIELDS numbers, checked all at once by
-        bob_agent.inbox), count the others, decide."""
+        bob_agent.inbox), count the others, decide; timer mode: `clock_ns` is the ROS clock when it arrived
+        (the radio is alive)."""
         if len(data) % FIELDS:
             self.reject("inbox_bad_shape")
             return []
+        if self.rules.timed and clock_ns is not None:
+            self.inbox_heard = clock_ns
         if self.now is None:
             self.reject("inbox_before_first_step")
             return []
@@ -209,10 +251,15 @@ class AgentCore:
         return [] if self.rules.timed else self._decide()
 
     def tick(self, clock_ns: int) -> list[Output]:
-        """Timer mode: perceive at the clock's step with the latest pose and any new detections, decide."""
+        """Timer mode: perceive at the clock's step with the newest pose (unless it is older than
+        pose_timeout_s: the GPS is lost) and any new detections, decide."""
         step = self.clock.step_at(clock_ns)
         self.now = step if self.now is None else max(self.now, step)
-        if self.latest_pose is None or (self.perceived is not None and step <= self.perceived):
+        if self.first_tick is None:
+            self.first_tick = clock_ns
+        if self.latest_pose is None or self.gps_lost(clock_ns):
+            return []
+        if self.perceived is not None and step <= self.perceived:
             return []
         _, x, y = self.latest_pose
         detections, self.fresh_detections = self.fresh_detections or [], None
