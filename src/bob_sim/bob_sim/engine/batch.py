@@ -12,69 +12,11 @@ from bob_agent import strategy
 from bob_interfaces.randomness import StreamKind, run_key, stream_id, uniform
 from bob_metrics.metrics import theta, xi
 from bob_sim.engine import kernels, sea
+from bob_sim.engine.layout import AGENTS, TARGETS, params_record
 from bob_sim.scenario import Scenario
-from bob_sim.world.kinematics import agent_bound
 from bob_sim.world.placement import agent_start, target_start
 from bob_sim.world.sensing import SensingParams
 from bob_target import policy
-
-POLICY_CODES = {"evasive": kernels.EVASIVE, "waypoint": kernels.WAYPOINT, "flee": kernels.FLEE}
-
-
-def kernel_params(scenario: Scenario) -> np.ndarray:
-    """The scalar parameters of a scenario as the kernels' one-element parameter array."""
-    world, agent, target = scenario.world, scenario.agent, scenario.targets
-    record = np.zeros(1, kernels.PARAMS_DTYPE)
-    values = {
-        "arena": world.arena,
-        "bound": agent_bound(world.arena, world.wall_margin),
-        "rho": world.sensing_radius,
-        "sequential": scenario.engine.update_order == "sequential",
-        "t_mem": agent.t_mem,
-        "omega": agent.omega,
-        "c": agent.c,
-        "r_min": agent.r_min,
-        "r_max": agent.r_max,
-        "dr_search": agent.dr_search,
-        "dr_track": agent.dr_track,
-        "exponent": agent.exponent,
-        "eps": agent.eps,
-        "normalise": agent.speed_rule == "normalise",
-        "policy": POLICY_CODES[target.policy],
-        "speed": target.speed,
-        "t_limit": target.t_limit,
-        "t_evade": target.t_evade,
-        "d_tt": target.d_tt,
-        "t_radius": target.repulsion_radius,
-        "t_exponent": target.exponent,
-        "t_eps": target.eps,
-        "strict": target.counter == "strict",
-        "free_waypoint": target.free_motion == "waypoint",
-        "reach": target.waypoint_reach,
-        "timeout": target.waypoint_timeout,
-        "radio_range": -1.0 if scenario.radio.range is None else scenario.radio.range,
-        "loss": scenario.radio.loss,
-        "max_age": scenario.radio.max_age,
-        "pose_sigma": scenario.sensing.pose_sigma,
-        "p_detect": scenario.sensing.p_detect,
-        "detect_sigma": scenario.sensing.detect_sigma,
-        "adapt": agent.adapt != "none",
-        "adapt_target": agent.adapt_target,
-        "adapt_rate": agent.adapt_rate,
-        "adapt_gain": agent.adapt_gain,
-        "adapt_per_target": agent.adapt_per_target,
-        "adapt_separation": agent.adapt_separation,
-        "anchored": agent.adapt == "anchored",
-        "adapt_k_ref": agent.adapt_k_ref,
-        "adapt_k_fall": agent.adapt_k_fall,
-        "adapt_band": agent.adapt_band,
-        "k_max": scenario.agents - 1,
-        "k_repulsion": agent.k_repulsion,
-        "symmetric": agent.network == "symmetric",
-    }
-    for name, value in values.items():
-        record[name] = value
-    return record
 
 
 class BatchSimulation:
@@ -93,9 +35,9 @@ class BatchSimulation:
         self.keys = np.array([run_key(scenario.run.seed, r) for r in numbers], dtype=np.uint64)
         self.agent_k = np.array([scenario.agent_params(i).k for i in range(n)], dtype=np.int64)
         self.agent_vmax = np.array([scenario.agent_params(i).v_max for i in range(n)], dtype=np.float64)
-        self.params = kernel_params(scenario)
-        self.agents = np.zeros((self.replicas, n), kernels.AGENT_DTYPE)
-        self.targets = np.zeros((self.replicas, j), kernels.TARGET_DTYPE)
+        self.params = params_record(scenario)
+        self.agents = np.zeros((self.replicas, n), AGENTS.dtype)
+        self.targets = np.zeros((self.replicas, j), TARGETS.dtype)
         # Each agent's neighbour list, nearest first; it starts as any k_max others (kernels.nearest_neighbours).
         k_max = int(max(self.agent_k.max(), scenario.agent.k_repulsion))
         others = [[o for o in range(n) if o != i][:k_max] for i in range(n)]
@@ -103,26 +45,32 @@ class BatchSimulation:
         for r, key in enumerate(int(k) for k in self.keys):
             for i in range(n):
                 x, y = agent_start(key, i, arena)
-                state = strategy.initial_state(x, y, scenario.agent_params(i))
-                self.agents[r, i] = (x, y, 0.0, 0.0, state.radius, False, False, 0, 0, 0, False, 0, 0, 0, state.kappa,
-                                     state.engagement, state.in_sight)  # fmt: skip
+                self.agents[r, i] = AGENTS.pack(strategy.initial_state(x, y, scenario.agent_params(i)))
             for m in range(j):
                 stream = stream_id(StreamKind.TARGET, m)
                 o = policy.initial_state(
                     *target_start(key, m, arena), arena, lambda d, s=stream, k=key: uniform(k, s, 0, d)
                 )
-                self.targets[r, m] = (o.x, o.y, o.heading, o.vx, o.vy, o.wx, o.wy, o.timer, o.encounters, 0)
-        # At sea (MODEL.md section 9) or with an adaptive k: the held beacons and those in flight (engine.sea).
-        self.at_sea = not scenario.radio.ideal or scenario.sensing != SensingParams() or scenario.agent.adapt != "none"
-        # At sea through the sensors alone, every buoy hears all: the ideal step's neighbour search (sea.step_sensed).
-        plain_radio = scenario.radio.ideal and scenario.agent.adapt == "none" and scenario.agent.k_repulsion == 0
+                self.targets[r, m] = TARGETS.pack(o)
+        # The compiled loop this sea needs (MODEL.md section 9) and the arrays it advances: the ideal step; a
+        # sea of the sensors alone, where every buoy hears all, so the ideal step's neighbour search serves
+        # (sea.step_sensed); any other sea or an adaptive k, with the beacons held and those in flight.
+        agent = scenario.agent
+        self.at_sea = not scenario.radio.ideal or scenario.sensing != SensingParams() or agent.adapt != "none"
+        plain_radio = scenario.radio.ideal and agent.adapt == "none" and agent.k_repulsion == 0
         self.sensors_only = self.at_sea and plain_radio and not beacon_tables
-        if self.at_sea and not self.sensors_only:
-            self.held = np.zeros((self.replicas, sea.FIELDS, n, n))
-            self.flight = np.zeros((self.replicas, scenario.radio.delay + 1, sea.FIELDS, n, n))
-            self.held[:, sea.STEP] = self.flight[:, :, sea.STEP] = sea.NONE
-        elif self.replicas == 1:
-            self.work = kernels.make_work(n, j, k_max)  # its scratch (`kernels.advance` makes one per replica)
+        ideal = (self.agents, self.targets, self.neighbours, self.agent_k, self.agent_vmax, self.params, self.keys)
+        if not self.at_sea:
+            self.kernel, self.arrays = kernels.advance, ideal
+        elif self.sensors_only:
+            self.kernel, self.arrays = sea.advance_sensed, ideal
+        else:
+            held = np.zeros((self.replicas, sea.FIELDS, n, n))
+            flight = np.zeros((self.replicas, scenario.radio.delay + 1, sea.FIELDS, n, n))
+            held[:, sea.STEP] = flight[:, :, sea.STEP] = sea.NONE
+            self.kernel = sea.advance
+            self.arrays = (self.agents, self.targets, self.agent_k, self.agent_vmax, self.params, self.keys)
+            self.arrays += (held, flight)
         self.t = 0
         self.window = scenario.run.window
         self.win_covered = np.zeros((self.replicas, 0), np.int64)
@@ -138,26 +86,7 @@ class BatchSimulation:
     def advance(self, steps: int) -> None:
         """Run `steps` more steps of every replica."""
         self._ensure_windows(self.t + steps)
-        if self.sensors_only:
-            sea.advance_sensed(
-                self.agents, self.targets, self.neighbours, self.agent_k, self.agent_vmax, self.params, self.keys,
-                self.t, steps, self.window, self.win_covered, self.win_tracking,
-            )  # fmt: skip
-        elif self.at_sea:
-            sea.advance(
-                self.agents, self.targets, self.agent_k, self.agent_vmax, self.params, self.keys, self.held,
-                self.flight, self.t, steps, self.window, self.win_covered, self.win_tracking,
-            )  # fmt: skip
-        elif self.replicas == 1:  # called directly, outside numba's parallel loop: 1.04-1.06x
-            kernels.run_replica(
-                self.agents[0], self.targets[0], self.neighbours[0], self.agent_k, self.agent_vmax, self.params[0],
-                self.keys[0], self.t, steps, self.window, self.win_covered[0], self.win_tracking[0], self.work,
-            )  # fmt: skip
-        else:
-            kernels.advance(
-                self.agents, self.targets, self.neighbours, self.agent_k, self.agent_vmax, self.params, self.keys,
-                self.t, steps, self.window, self.win_covered, self.win_tracking,
-            )  # fmt: skip
+        self.kernel(*self.arrays, self.t, steps, self.window, self.win_covered, self.win_tracking)
         self.t += steps
 
     def run(self, steps: int, chunk: int = 0, progress: Callable[[int], None] | None = None) -> None:
@@ -173,40 +102,11 @@ class BatchSimulation:
 
     def agent_states(self, replica: int = 0) -> list[strategy.AgentState]:
         """Replica `replica`'s agents in the pure model's form (for comparison and drawing)."""
-        return [
-            strategy.AgentState(
-                float(a["x"]),
-                float(a["y"]),
-                float(a["vx"]),
-                float(a["vy"]),
-                bool(a["tracking"]),
-                float(a["radius"]),
-                strategy.Sighting(float(a["sx"]), float(a["sy"]), int(a["st"])) if a["has_sighting"] else None,
-                strategy.Sighting(float(a["px"]), float(a["py"]), int(a["pt"])) if a["has_attraction"] else None,
-                float(a["kappa"]),
-                float(a["engagement"]),
-                float(a["in_sight"]),
-            )
-            for a in self.agents[replica]
-        ]
+        return [AGENTS.unpack(a) for a in self.agents[replica]]
 
     def target_states(self, replica: int = 0) -> list[policy.TargetState]:
         """Replica `replica`'s targets in the pure model's form."""
-        return [
-            policy.TargetState(
-                float(o["x"]),
-                float(o["y"]),
-                float(o["heading"]),
-                float(o["vx"]),
-                float(o["vy"]),
-                float(o["wx"]),
-                float(o["wy"]),
-                int(o["timer"]),
-                int(o["encounters"]),
-                int(o["escape_left"]),
-            )
-            for o in self.targets[replica]
-        ]
+        return [TARGETS.unpack(o) for o in self.targets[replica]]
 
     def xi_per_replica(self) -> list[float]:
         covered = self.win_covered.sum(axis=1)

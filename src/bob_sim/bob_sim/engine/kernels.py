@@ -16,44 +16,17 @@ from numba import prange
 from bob_interfaces import geometry
 from bob_sim.engine.compiled import compiled
 from bob_sim.engine.jit_random import AGENT, TARGET, stream_id, uniform
+from bob_sim.engine.layout import code
 from bob_target import policy
 from bob_target.policy import PER_RADIAN
 
-AGENT_DTYPE = np.dtype(
-    [
-        ("x", "f8"), ("y", "f8"), ("vx", "f8"), ("vy", "f8"), ("radius", "f8"), ("tracking", "?"),
-        ("has_sighting", "?"), ("sx", "f8"), ("sy", "f8"), ("st", "i8"),
-        ("has_attraction", "?"), ("px", "f8"), ("py", "f8"), ("pt", "i8"), ("kappa", "f8"), ("engagement", "f8"),
-        ("in_sight", "f8"),
-    ]
-)  # fmt: skip
-TARGET_DTYPE = np.dtype(
-    [
-        ("x", "f8"), ("y", "f8"), ("heading", "f8"), ("vx", "f8"), ("vy", "f8"), ("wx", "f8"), ("wy", "f8"),
-        ("timer", "i8"), ("encounters", "i8"), ("escape_left", "i8"),
-    ]
-)  # fmt: skip
-PARAMS_DTYPE = np.dtype(
-    [
-        # world
-        ("arena", "f8"), ("bound", "f8"), ("rho", "f8"), ("sequential", "?"),
-        # agents' common strategy (k and v_max are per agent)
-        ("t_mem", "i8"), ("omega", "f8"), ("c", "f8"), ("r_min", "f8"), ("r_max", "f8"),
-        ("dr_search", "f8"), ("dr_track", "f8"), ("exponent", "f8"), ("eps", "f8"), ("normalise", "?"),
-        # targets
-        ("policy", "i8"), ("speed", "f8"), ("t_limit", "i8"), ("t_evade", "i8"), ("d_tt", "f8"),
-        ("t_radius", "f8"), ("t_exponent", "f8"), ("t_eps", "f8"), ("strict", "?"), ("free_waypoint", "?"),
-        ("reach", "f8"), ("timeout", "i8"),
-        # the sea (MODEL.md section 9; radio_range < 0: unlimited) and the adaptive k (bob_sim.engine.sea)
-        ("radio_range", "f8"), ("loss", "f8"), ("max_age", "i8"), ("pose_sigma", "f8"), ("p_detect", "f8"),
-        ("detect_sigma", "f8"), ("adapt", "?"), ("adapt_target", "f8"), ("adapt_rate", "f8"), ("adapt_gain", "f8"),
-        ("adapt_per_target", "f8"), ("adapt_separation", "f8"), ("anchored", "?"), ("adapt_k_ref", "f8"),
-        ("adapt_k_fall", "f8"), ("adapt_band", "f8"), ("k_max", "i8"),
-        # docs/SPLIT-K.md: the repulsion neighbour count (0: k_i) and the symmetric network
-        ("k_repulsion", "i8"), ("symmetric", "?"),
-    ]
-)  # fmt: skip
-EVASIVE, WAYPOINT, FLEE = 0, 1, 2
+# The codes of the choices the step tests (engine.layout: the parameters' record).
+EVASIVE, WAYPOINT = code("targets.policy", "evasive"), code("targets.policy", "waypoint")
+STRICT = code("targets.counter", "strict")
+STEER_TO_WAYPOINTS = code("targets.free_motion", "waypoint")
+NORMALISE = code("agent.speed_rule", "normalise")
+SYMMETRIC = code("agent.network", "symmetric")
+SEQUENTIAL = code("engine.update_order", "sequential")
 NO_SIGHTING = -1  # the snapshot's sighting time of an agent without one (real times are >= 1)
 UNROLLED_EXPONENT = 6.0  # the model's d: repulsion passes it as a constant, so power() compiles to 3 products
 
@@ -115,41 +88,42 @@ def set_heading(o, heading, speed):
 def steer_to_waypoint(o, p, key, m, t):
     dx = o.wx - o.x
     dy = o.wy - o.y
-    if math.sqrt(dx * dx + dy * dy) <= p.reach or o.timer >= p.timeout:
+    if math.sqrt(dx * dx + dy * dy) <= p.targets_waypoint_reach or o.timer >= p.targets_waypoint_timeout:
         stream = stream_id(TARGET, m)
-        o.wx, o.wy = uniform_point(uniform(key, stream, t, 0), uniform(key, stream, t, 1), p.arena)
+        o.wx, o.wy = uniform_point(uniform(key, stream, t, 0), uniform(key, stream, t, 1), p.world_arena)
         o.timer = 0
     else:
         o.timer += 1
-    set_heading(o, math.atan2(o.wy - o.y, o.wx - o.x) * PER_RADIAN, p.speed)
+    set_heading(o, math.atan2(o.wy - o.y, o.wx - o.x) * PER_RADIAN, p.targets_speed)
 
 
 @compiled()
 def flee(o, src_x, src_y, index, count, p):
-    strength = repulsion_strength(p.t_radius, count)
-    vx, vy = repulsion(o.x, o.y, src_x, src_y, index, count, strength, p.t_exponent, p.t_eps)
+    strength = repulsion_strength(p.targets_repulsion_radius, count)
+    vx, vy = repulsion(o.x, o.y, src_x, src_y, index, count, strength, p.targets_exponent, p.targets_eps)
     o.heading = math.atan2(vy, vx) * PER_RADIAN
-    o.vx, o.vy = cap_speed(vx, vy, p.speed)
+    o.vx, o.vy = cap_speed(vx, vy, p.targets_speed)
     o.encounters += 1
 
 
 @compiled()
 def target_decide(o, m, agent_x, agent_y, contact, n_contacts, tx0, ty0, near, p, key, t):
     """Rules 1-4 for target m; contacts are agent_x/y[contact[:n_contacts]], tx0/ty0 all start positions."""
-    if p.policy == WAYPOINT:
+    if p.targets_policy == WAYPOINT:
         steer_to_waypoint(o, p, key, m, t)
         return
-    if p.policy == EVASIVE and o.encounters >= p.t_limit:
-        left = (o.escape_left if o.escape_left != 0 else p.t_evade) - 1
+    if p.targets_policy == EVASIVE and o.encounters >= p.targets_t_limit:
+        left = (o.escape_left if o.escape_left != 0 else p.targets_t_evade) - 1
         steer_to_waypoint(o, p, key, m, t)
         o.escape_left = left
         if left == 0:
             o.encounters = 0
         return
-    if p.policy == EVASIVE:
+    if p.targets_policy == EVASIVE:
         n_near = 0
         for q in range(tx0.shape[0]):
-            if q != m and (tx0[q] - o.x) * (tx0[q] - o.x) + (ty0[q] - o.y) * (ty0[q] - o.y) <= p.d_tt * p.d_tt:
+            d2 = (tx0[q] - o.x) * (tx0[q] - o.x) + (ty0[q] - o.y) * (ty0[q] - o.y)
+            if q != m and d2 <= p.targets_d_tt * p.targets_d_tt:
                 near[n_near] = q
                 n_near += 1
         if n_near > 0:
@@ -158,11 +132,11 @@ def target_decide(o, m, agent_x, agent_y, contact, n_contacts, tx0, ty0, near, p
     if n_contacts > 0:
         flee(o, agent_x, agent_y, contact, n_contacts, p)
         return
-    encounters = max(o.encounters - 1, 0) if not p.strict else 0
-    if p.free_waypoint:
+    encounters = max(o.encounters - 1, 0) if p.targets_counter != STRICT else 0
+    if p.targets_free_motion == STEER_TO_WAYPOINTS:
         steer_to_waypoint(o, p, key, m, t)
     else:
-        set_heading(o, o.heading, p.speed)
+        set_heading(o, o.heading, p.targets_speed)
     o.encounters = encounters
 
 
@@ -172,7 +146,7 @@ def target_decide(o, m, agent_x, agent_y, contact, n_contacts, tx0, ty0, near, p
 @compiled()
 def step_targets(targets, snap_x, snap_y, p, key, t, contact, tx0, ty0, near):
     """Phase A: coverage from the agents' start positions (snap), then each target's policy. Returns #covered."""
-    rho2 = p.rho * p.rho
+    rho2 = p.world_sensing_radius * p.world_sensing_radius
     for m in range(targets.shape[0]):
         tx0[m] = targets[m].x
         ty0[m] = targets[m].y
@@ -189,14 +163,14 @@ def step_targets(targets, snap_x, snap_y, p, key, t, contact, tx0, ty0, near):
             covered += 1
         o = targets[m]
         target_decide(o, m, snap_x, snap_y, contact, n_contacts, tx0, ty0, near, p, key, t)
-        o.x, o.y, o.heading = reflect(o.x, o.y, o.vx, o.vy, o.heading, p.arena / 2.0)
+        o.x, o.y, o.heading = reflect(o.x, o.y, o.vx, o.vy, o.heading, p.world_arena / 2.0)
     return covered
 
 
 @compiled()
 def perceive_all(agents, targets, p, t):
     """Phase B: count recorded modes, adopt the nearest detected target, expire memory."""
-    rho2 = p.rho * p.rho
+    rho2 = p.world_sensing_radius * p.world_sensing_radius
     tracking = 0
     for i in range(agents.shape[0]):
         a = agents[i]
@@ -216,13 +190,13 @@ def perceive_all(agents, targets, p, t):
                     best_d2 = d2
         if best >= 0:
             a.has_sighting = True
-            a.sx = targets[best].x
-            a.sy = targets[best].y
-            a.st = t
+            a.sighting_x = targets[best].x
+            a.sighting_y = targets[best].y
+            a.sighting_time = t
             a.has_attraction = True
-            a.px = a.sx
-            a.py = a.sy
-            a.pt = t
+            a.attraction_x = a.sighting_x
+            a.attraction_y = a.sighting_y
+            a.attraction_time = t
             a.tracking = True
         expire_memory(a, p, t)
     return tracking
@@ -231,9 +205,9 @@ def perceive_all(agents, targets, p, t):
 @compiled(inline="always")
 def expire_memory(a, p, t):
     """B.3: a sighting or attraction older than t_mem is cleared; without an attraction the agent searches."""
-    if a.has_sighting and t - a.st > p.t_mem:
+    if a.has_sighting and t - a.sighting_time > p.agent_t_mem:
         a.has_sighting = False
-    if a.has_attraction and t - a.pt > p.t_mem:
+    if a.has_attraction and t - a.attraction_time > p.agent_t_mem:
         a.has_attraction = False
         a.tracking = False
 
@@ -316,7 +290,7 @@ def nearest_neighbours(i, d2_from_i, k, nbr, nbr_d2, listed):
 @compiled(inline="always")
 def repulsion_k(k, p):
     """How many of an agent's nearest neighbours repel (bob_agent.params.AgentParams.repulsion_k)."""
-    return k if p.k_repulsion == 0 else p.k_repulsion
+    return k if p.agent_k_repulsion == 0 else p.agent_k_repulsion
 
 
 @compiled(inline="always")
@@ -360,14 +334,14 @@ def share(a, nbr, n, snap_st, snap_sx, snap_sy):
         if snap_st[j] > newest_t:
             newest_t = snap_st[j]
             holder = j
-    if newest_t != NO_SIGHTING and (not a.has_sighting or newest_t > a.st):
+    if newest_t != NO_SIGHTING and (not a.has_sighting or newest_t > a.sighting_time):
         a.has_attraction = True
-        a.px, a.py, a.pt = snap_sx[holder], snap_sy[holder], newest_t
+        a.attraction_x, a.attraction_y, a.attraction_time = snap_sx[holder], snap_sy[holder], newest_t
         a.has_sighting = False
         a.tracking = True
     elif a.has_sighting:
         a.has_attraction = True
-        a.px, a.py, a.pt = a.sx, a.sy, a.st
+        a.attraction_x, a.attraction_y, a.attraction_time = a.sighting_x, a.sighting_y, a.sighting_time
         a.tracking = True
     else:
         a.has_attraction = False
@@ -377,12 +351,12 @@ def share(a, nbr, n, snap_st, snap_sx, snap_sy):
 @compiled(inline="always")
 def attraction_velocity(i, a, p, key, t):
     """C.3: omega * v, plus c * r * (p_att - x) with this step's draw r when there is an attraction."""
-    ax = p.omega * a.vx
-    ay = p.omega * a.vy
+    ax = p.agent_omega * a.vx
+    ay = p.agent_omega * a.vy
     if a.has_attraction:
         r = uniform(key, stream_id(AGENT, i), t, 0)
-        ax = p.omega * a.vx + p.c * r * (a.px - a.x)
-        ay = p.omega * a.vy + p.c * r * (a.py - a.y)
+        ax = p.agent_omega * a.vx + p.agent_c * r * (a.attraction_x - a.x)
+        ay = p.agent_omega * a.vy + p.agent_c * r * (a.attraction_y - a.y)
     return ax, ay
 
 
@@ -391,19 +365,19 @@ def repulsion_velocity(a, k, nbr, nbr_d2, n, snap_x, snap_y, p):
     """C.4: the adapted radius and the repulsion from the n neighbours (their squared distances nbr_d2[:n]
     are used up)."""
     radius = a.radius
-    if not a.tracking and radius < p.r_max:
-        radius = radius + p.dr_search
-    elif a.tracking and radius > p.r_min:
-        radius = radius - p.dr_track
+    if not a.tracking and radius < p.agent_r_max:
+        radius = radius + p.agent_dr_search
+    elif a.tracking and radius > p.agent_r_min:
+        radius = radius - p.agent_dr_track
     strength = repulsion_strength(radius, k)
-    rx, ry = repulsion(a.x, a.y, snap_x, snap_y, nbr, n, strength, p.exponent, p.eps, nbr_d2)
+    rx, ry = repulsion(a.x, a.y, snap_x, snap_y, nbr, n, strength, p.agent_exponent, p.agent_eps, nbr_d2)
     return radius, rx, ry
 
 
 @compiled(inline="always")
 def move(a, vx, vy, radius, v_max, p):
     """D: speed rule, move, wall clamp (the stored velocity is not clamped)."""
-    if p.normalise:
+    if p.agent_speed_rule == NORMALISE:
         speed = math.sqrt(vx * vx + vy * vy)
         if speed > 0.0:
             vx, vy = v_max * vx / speed, v_max * vy / speed
@@ -418,9 +392,9 @@ def move(a, vx, vy, radius, v_max, p):
 
 @compiled(inline="always")
 def snapshot_sighting(j, a, snap_st, snap_sx, snap_sy):
-    snap_st[j] = a.st if a.has_sighting else NO_SIGHTING
-    snap_sx[j] = a.sx
-    snap_sy[j] = a.sy
+    snap_st[j] = a.sighting_time if a.has_sighting else NO_SIGHTING
+    snap_sx[j] = a.sighting_x
+    snap_sy[j] = a.sighting_y
 
 
 @compiled(inline="always")
@@ -441,7 +415,7 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
     snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed = work[:8]
     heard, heard_d2 = work[12], work[13]
     snap = (snap_x, snap_y, snap_st, snap_sx, snap_sy, nbr_d2)
-    if p.symmetric:  # every agent's neighbours first: who has agent i among its k nearest
+    if p.agent_network == SYMMETRIC:  # every agent's neighbours first: who has agent i among its k nearest
         for i in range(agents.shape[0]):
             nearest_neighbours(i, dist2[i], listed_k(agent_k[i], p), nbr[i], nbr_d2, listed)
     for i in range(agents.shape[0]):
@@ -449,7 +423,7 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
         k = agent_k[i]
         kr = repulsion_k(k, p)
         row = nbr[i]
-        if p.symmetric:
+        if p.agent_network == SYMMETRIC:
             for q in range(kr):
                 nbr_d2[q] = dist2[i, row[q]]
             n = symmetric_neighbours(i, dist2[i], row, nbr, agent_k, k, heard, heard_d2, listed)
@@ -457,7 +431,7 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
         else:
             nearest_neighbours(i, dist2[i], listed_k(k, p), row, nbr_d2, listed)
             act(i, a, kr, row, row, k, agent_vmax[i], snap, p, key, t)
-        if p.sequential:
+        if p.engine_update_order == SEQUENTIAL:
             snap_x[i] = a.x
             snap_y[i] = a.y
             snapshot_sighting(i, a, snap_st, snap_sx, snap_sy)
@@ -488,7 +462,7 @@ def step_replica(agents, targets, nbr, agent_k, agent_vmax, p, key, t, work):
     tracking = perceive_all(agents, targets, p, t)
     for j in range(agents.shape[0]):
         snapshot_sighting(j, agents[j], snap_st, snap_sx, snap_sy)
-    if p.symmetric or p.sequential or p.k_repulsion != 0:
+    if p.agent_network == SYMMETRIC or p.engine_update_order == SEQUENTIAL or p.agent_k_repulsion != 0:
         act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work)
         return covered, tracking
     snap = (snap_x, snap_y, snap_st, snap_sx, snap_sy, nbr_d2)
@@ -516,12 +490,25 @@ def make_work(n_agents, n_targets, k_max):
     )  # fmt: skip
 
 
-@compiled(parallel=True)
 def advance(agents, targets, nbr, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered, win_tracking):
     """Run steps t0+1 .. t0+steps of every replica, adding counts into the window series.
 
-    `params` is a one-element PARAMS_DTYPE array (a bare record cannot enter a parallel loop).
+    `params` is a one-element layout.PARAMS_DTYPE array (a bare record cannot enter a parallel loop). One
+    replica runs outside numba's parallel loop, its loop called directly: 1.04-1.06x.
     """
+    if agents.shape[0] > 1:
+        advance_parallel(agents, targets, nbr, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered,
+                         win_tracking)  # fmt: skip
+        return
+    work = make_work(agents.shape[1], targets.shape[1], nbr.shape[2])
+    run_replica(agents[0], targets[0], nbr[0], agent_k, agent_vmax, params[0], keys[0], t0, steps, window,
+                win_covered[0], win_tracking[0], work)  # fmt: skip
+
+
+@compiled(parallel=True)
+def advance_parallel(agents, targets, nbr, agent_k, agent_vmax, params, keys, t0, steps, window, win_covered,
+                     win_tracking):  # fmt: skip
+    """`advance` of several replicas, in parallel threads."""
     for r in prange(agents.shape[0]):
         work = make_work(agents.shape[1], targets.shape[1], nbr.shape[2])
         run_replica(agents[r], targets[r], nbr[r], agent_k, agent_vmax, params[0], keys[r], t0, steps, window,

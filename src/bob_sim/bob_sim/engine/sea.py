@@ -34,6 +34,7 @@ from bob_sim.engine.kernels import (
     step_targets,
 )
 from bob_sim.engine.kernels import make_work as ideal_work
+from bob_sim.engine.layout import UNSET, code
 
 normal_pair = compiled()(randomness.normal_pair)
 
@@ -42,6 +43,7 @@ normal_pair = compiled()(randomness.normal_pair)
 STEP, X, Y, ST, SX, SY, MODE = range(7)
 FIELDS = 7
 NONE = -1.0
+FIXED_K, ANCHORED = code("agent.adapt", "none"), code("agent.adapt", "anchored")
 BOUND_MARGIN = 2.0  # the next step's guess of an agent's k-th squared distance: twice this step's
 
 
@@ -59,14 +61,14 @@ def noisy(x, y, sigma, start, draw):
 def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
     """Phase B through the sensors: each agent perceives its pose and the targets it detects (within rho
     of its true position), adopts the nearest by perceived distance and expires memory; #tracking recorded."""
-    rho2 = p.rho * p.rho
+    rho2 = p.world_sensing_radius * p.world_sensing_radius
     tracking = 0
     for i in range(agents.shape[0]):
         a = agents[i]
         recorded[i] = a.tracking
         tracking += a.tracking
         start = stream_at(key, stream_id(AGENT_NOISE, i), t)  # once: it serves all of the agent's draws
-        a.x, a.y = noisy(true_x[i], true_y[i], p.pose_sigma, start, 0)
+        a.x, a.y = noisy(true_x[i], true_y[i], p.sensing_pose_sigma, start, 0)
         best = -1
         best_d2 = best_x = best_y = 0.0
         for m in range(targets.shape[0]):
@@ -74,9 +76,9 @@ def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
             dy = true_y[i] - targets[m].y
             if dx * dx + dy * dy > rho2:
                 continue
-            if p.p_detect < 1.0 and uniform_at(start, 2 + 3 * m) >= p.p_detect:
+            if p.sensing_p_detect < 1.0 and uniform_at(start, 2 + 3 * m) >= p.sensing_p_detect:
                 continue
-            sx, sy = noisy(targets[m].x, targets[m].y, p.detect_sigma, start, 3 + 3 * m)
+            sx, sy = noisy(targets[m].x, targets[m].y, p.sensing_detect_sigma, start, 3 + 3 * m)
             ex = sx - a.x
             ey = sy - a.y
             d2 = ex * ex + ey * ey
@@ -84,8 +86,8 @@ def perceive(agents, targets, true_x, true_y, recorded, p, key, t):
                 best, best_d2, best_x, best_y = m, d2, sx, sy
         if best >= 0:
             a.has_sighting = a.has_attraction = a.tracking = True
-            a.sx, a.sy, a.st = best_x, best_y, t
-            a.px, a.py, a.pt = best_x, best_y, t
+            a.sighting_x, a.sighting_y, a.sighting_time = best_x, best_y, t
+            a.attraction_x, a.attraction_y, a.attraction_time = best_x, best_y, t
         expire_memory(a, p, t)
     return tracking
 
@@ -98,8 +100,8 @@ def beacons_now(agents, recorded, t, now):
         a = agents[j]
         now[STEP, j] = t
         now[X, j], now[Y, j] = a.x, a.y
-        now[ST, j] = a.st if a.has_sighting else NO_SIGHTING
-        now[SX, j], now[SY, j] = a.sx, a.sy
+        now[ST, j] = a.sighting_time if a.has_sighting else NO_SIGHTING
+        now[SX, j], now[SY, j] = a.sighting_x, a.sighting_y
         now[MODE, j] = recorded[j]
 
 
@@ -111,12 +113,12 @@ def hear(i, true_x, true_y, p, key, t, steps):
     start = stream_at(key, stream_id(LINK, i), t)
     for j in range(steps.shape[0]):
         heard = j != i
-        if heard and p.radio_range >= 0.0:
+        if heard and p.radio_range != UNSET:
             dx = true_x[j] - true_x[i]
             dy = true_y[j] - true_y[i]
             heard = dx * dx + dy * dy <= p.radio_range * p.radio_range
-        if heard and p.loss > 0.0:
-            heard = not uniform_at(start, 2 * j) < p.loss
+        if heard and p.radio_loss > 0.0:
+            heard = not uniform_at(start, 2 * j) < p.radio_loss
         steps[j] = t if heard else NONE
     return start
 
@@ -168,23 +170,23 @@ def usable(a, steps, beacons, p, t, seen_st, seen_x, seen_y, cand, d2_of):
     they and the agent have in sight now)."""
     x, y = a.x, a.y
     m = engaged = in_sight = 0
-    if a.has_sighting and a.st == t:
-        seen_x[0], seen_y[0] = a.sx, a.sy
+    if a.has_sighting and a.sighting_time == t:
+        seen_x[0], seen_y[0] = a.sighting_x, a.sighting_y
         in_sight = 1
     for j in range(steps.shape[0]):
         step = steps[j]
         if step == NONE:
             d2_of[j] = math.inf
             continue
-        if t - step > p.max_age:
+        if t - step > p.radio_max_age:
             steps[j] = NONE
             d2_of[j] = math.inf
             continue
         engaged += beacons[MODE, j] != 0.0
         st = beacons[ST, j]
-        seen_st[j] = st if st != NO_SIGHTING and t - st <= p.t_mem else NO_SIGHTING
+        seen_st[j] = st if st != NO_SIGHTING and t - st <= p.agent_t_mem else NO_SIGHTING
         if seen_st[j] == step and counts_as_new(
-            beacons[SX, j], beacons[SY, j], seen_x, seen_y, in_sight, p.adapt_separation
+            beacons[SX, j], beacons[SY, j], seen_x, seen_y, in_sight, p.agent_adapt_separation
         ):
             seen_x[in_sight], seen_y[in_sight] = beacons[SX, j], beacons[SY, j]
             in_sight += 1
@@ -250,13 +252,13 @@ def adapt_k(a, heard, engaged, in_sight, recorded, p):
     """bob_agent.strategy.adapt_k: steer kappa to hold the running share of tracking agents at a target
     that rises with the running count of targets in sight (anchored: within a band around a reference k)."""
     share_now = (int(recorded) + engaged) / (1 + heard)
-    running = a.engagement + p.adapt_rate * (share_now - a.engagement)
-    sighted = a.in_sight + p.adapt_rate * (in_sight - a.in_sight)
-    target = p.adapt_target + p.adapt_per_target * max(sighted - 1.0, 0.0)
-    kappa = a.kappa * (1.0 + p.adapt_gain * (target - running))
-    if p.anchored:
-        k_ref = p.adapt_k_ref / (1.0 + p.adapt_k_fall * max(sighted - 1.0, 0.0))
-        kappa = min(max(kappa, k_ref / p.adapt_band), k_ref * p.adapt_band)
+    running = a.engagement + p.agent_adapt_rate * (share_now - a.engagement)
+    sighted = a.in_sight + p.agent_adapt_rate * (in_sight - a.in_sight)
+    target = p.agent_adapt_target + p.agent_adapt_per_target * max(sighted - 1.0, 0.0)
+    kappa = a.kappa * (1.0 + p.agent_adapt_gain * (target - running))
+    if p.agent_adapt == ANCHORED:
+        k_ref = p.agent_adapt_k_ref / (1.0 + p.agent_adapt_k_fall * max(sighted - 1.0, 0.0))
+        kappa = min(max(kappa, k_ref / p.agent_adapt_band), k_ref * p.agent_adapt_band)
     a.kappa = min(max(kappa, 1.0), float(p.k_max))
     a.engagement = running
     a.in_sight = sighted
@@ -267,7 +269,7 @@ def decide(i, a, steps, beacons, agent_k, agent_vmax, true_x, true_y, recorded_i
     """Agent i's phase C from the beacons it holds (see `usable`), and its move (phase D)."""
     seen_st, seen_x, seen_y, nbr, nbr_d2, cand, d2_of, bound = work[3:11]
     lists, counts, listed = work[17:]
-    k = math.floor(a.kappa + 0.5) if p.adapt else agent_k[i]
+    k = math.floor(a.kappa + 0.5) if p.agent_adapt != FIXED_K else agent_k[i]
     kr = repulsion_k(k, p)
     wanted = listed_k(k, p)
     heard, engaged, in_sight = usable(a, steps, beacons, p, t, seen_st, seen_x, seen_y, cand, d2_of)
@@ -279,7 +281,7 @@ def decide(i, a, steps, beacons, agent_k, agent_vmax, true_x, true_y, recorded_i
     share(a, nbr, min(n, k), seen_st, beacons[SX], beacons[SY])
     ax, ay = attraction_velocity(i, a, p, key, t)
     radius, rx, ry = repulsion_velocity(a, kr, nbr, nbr_d2, min(n, kr), beacons[X], beacons[Y], p)
-    if p.adapt:
+    if p.agent_adapt != FIXED_K:
         adapt_k(a, heard, engaged, in_sight, recorded_i, p)
     a.x, a.y = true_x[i], true_y[i]  # the world moves the true position
     move(a, ax + rx, ay + ry, radius, agent_vmax[i], p)
@@ -299,7 +301,7 @@ def step_replica(agents, targets, agent_k, agent_vmax, p, key, t, held, flight, 
     covered = step_targets(targets, true_x, true_y, p, key, t, contact, tx0, ty0, near)
     tracking = perceive(agents, targets, true_x, true_y, recorded, p, key, t)
     beacons_now(agents, recorded, t, now)
-    if p.max_age == 0 and flight.shape[0] == 1:
+    if p.radio_max_age == 0 and flight.shape[0] == 1:
         for i in range(agents.shape[0]):
             hear(i, true_x, true_y, p, key, t, steps)
             decide(i, agents[i], steps, now, agent_k, agent_vmax, true_x, true_y, recorded[i], p, key, t, work)

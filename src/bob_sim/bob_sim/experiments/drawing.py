@@ -73,7 +73,7 @@ def record(scenario: Scenario, steps: int, every: int = 1) -> Recording:
         agents, objects = sim.agents[0], sim.targets[0]
         positions[f, :, 0], positions[f, :, 1] = agents["x"], agents["y"]
         tracking[f] = agents["tracking"]
-        attraction[f, :, 0], attraction[f, :, 1] = agents["px"], agents["py"]
+        attraction[f, :, 0], attraction[f, :, 1] = agents["attraction_x"], agents["attraction_y"]
         has_attraction[f] = agents["has_attraction"]
         targets[f, :, 0], targets[f, :, 1] = objects["x"], objects["y"]
     return Recording(
