@@ -1,10 +1,10 @@
 """The batch engine of an earlier git revision, loaded for benchmarks only (nothing of it is kept).
 
 Used by scripts/bench.py and scripts/bench_reproduce.py (both `--old REV`) to time today's engine against
-an earlier one in the same command. The revision's own engine/batch.py runs, on its own kernels.py, so
-that the earlier engine builds its records and picks its loop as it did then. It fits revisions whose
-batch.py imports its kernels as `from bob_sim.engine import kernels` (as every one has, bac3a33 included)
-and whose other imports still resolve today.
+an earlier one in the same command. The revision's own engine/batch.py runs on its own kernels.py and
+sea.py (where it has one), so that the earlier engine builds its records and picks its loop as it did then.
+Their imports of each other are redirected to the loaded copies; their other imports must still resolve
+today (as they do for bac3a33 and later).
 """
 
 import importlib.util
@@ -22,19 +22,18 @@ from bob_sim.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 ENGINE = "src/bob_sim/bob_sim/engine"
-KERNELS_IMPORT = re.compile(r"^from bob_sim\.engine import kernels\b(, )?", re.MULTILINE)
+LOADED = ("kernels", "sea", "batch")  # in the order they import each other
 
 
 def old_engine(rev: str, where: Path) -> Callable[[Scenario, int], tuple[float, int, int]]:
     """A runner of revision `rev`'s engine: scenario, steps -> (CPU seconds, covered, tracking), one replica."""
-    load(where, "old_kernels", show(rev, f"{ENGINE}/kernels.py"))
-    batch_source, found = KERNELS_IMPORT.subn(
-        lambda m: "import old_kernels as kernels" + ("\nfrom bob_sim.engine import " if m[1] else ""),
-        show(rev, f"{ENGINE}/batch.py"),
-    )
-    if found != 1:
-        sys.exit(f"old_engine: {rev}'s engine/batch.py imports no `from bob_sim.engine import kernels` to redirect")
-    old = load(where, "old_batch", batch_source)
+    loaded: list[str] = []
+    for name in LOADED:
+        source = show(rev, f"{ENGINE}/{name}.py")
+        if source is not None:
+            load(where, f"old_{name}", redirected(source, loaded))
+            loaded.append(name)
+    old = sys.modules["old_batch"]
 
     def run(scenario: Scenario, steps: int) -> tuple[float, int, int]:
         numba.set_num_threads(1)
@@ -46,10 +45,27 @@ def old_engine(rev: str, where: Path) -> Callable[[Scenario, int], tuple[float, 
     return run
 
 
-def show(rev: str, path: str) -> str:
-    """A file's text at a revision."""
-    return subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:{path}"], capture_output=True, text=True,
-                          check=True).stdout  # fmt: skip
+def redirected(source: str, loaded: list[str]) -> str:
+    """`source` importing the loaded copies (old_kernels, ...) instead of today's engine modules of those names."""
+
+    def engine_import(match: re.Match) -> str:
+        names = [n.strip() for n in match[1].split(",")]
+        return "\n".join(f"import old_{n} as {n}" if n in loaded else f"from bob_sim.engine import {n}" for n in names)
+
+    source = re.sub(r"^from bob_sim\.engine import ([\w, ]+)$", engine_import, source, flags=re.MULTILINE)
+    for name in loaded:
+        source = source.replace(f"from bob_sim.engine.{name} import", f"from old_{name} import")
+    return source
+
+
+def show(rev: str, path: str) -> str | None:
+    """A file's text at a revision (None: the revision has no such file)."""
+    done = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:{path}"], capture_output=True, text=True)
+    if done.returncode == 0:
+        return done.stdout
+    if "exists on disk, but not in" in done.stderr or "does not exist in" in done.stderr:
+        return None
+    sys.exit(f"old_engine: git show {rev}:{path} failed: {done.stderr.strip()}")
 
 
 def load(where: Path, name: str, source: str) -> ModuleType:
