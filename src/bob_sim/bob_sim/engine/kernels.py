@@ -415,7 +415,8 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
     snap_x, snap_y, snap_st, snap_sx, snap_sy, dist2, nbr_d2, listed = work[:8]
     heard, heard_d2 = work[12], work[13]
     snap = (snap_x, snap_y, snap_st, snap_sx, snap_sy, nbr_d2)
-    if p.agent_network == SYMMETRIC:  # every agent's neighbours first: who has agent i among its k nearest
+    symmetric, sequential = p.agent_network == SYMMETRIC, p.engine_update_order == SEQUENTIAL
+    if symmetric:  # every agent's neighbours first: who has agent i among its k nearest
         for i in range(agents.shape[0]):
             nearest_neighbours(i, dist2[i], listed_k(agent_k[i], p), nbr[i], nbr_d2, listed)
     for i in range(agents.shape[0]):
@@ -423,7 +424,7 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
         k = agent_k[i]
         kr = repulsion_k(k, p)
         row = nbr[i]
-        if p.agent_network == SYMMETRIC:
+        if symmetric:
             for q in range(kr):
                 nbr_d2[q] = dist2[i, row[q]]
             n = symmetric_neighbours(i, dist2[i], row, nbr, agent_k, k, heard, heard_d2, listed)
@@ -431,7 +432,7 @@ def act_all_with_options(agents, nbr, agent_k, agent_vmax, p, key, t, work):
         else:
             nearest_neighbours(i, dist2[i], listed_k(k, p), row, nbr_d2, listed)
             act(i, a, kr, row, row, k, agent_vmax[i], snap, p, key, t)
-        if p.engine_update_order == SEQUENTIAL:
+        if sequential:
             snap_x[i] = a.x
             snap_y[i] = a.y
             snapshot_sighting(i, a, snap_st, snap_sx, snap_sy)

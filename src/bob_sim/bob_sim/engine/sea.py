@@ -34,7 +34,7 @@ from bob_sim.engine.kernels import (
     step_targets,
 )
 from bob_sim.engine.kernels import make_work as ideal_work
-from bob_sim.engine.layout import UNSET, code
+from bob_sim.engine.layout import code
 
 normal_pair = compiled()(randomness.normal_pair)
 
@@ -113,7 +113,7 @@ def hear(i, true_x, true_y, p, key, t, steps):
     start = stream_at(key, stream_id(LINK, i), t)
     for j in range(steps.shape[0]):
         heard = j != i
-        if heard and p.radio_range != UNSET:
+        if heard and p.radio_range >= 0.0:  # not layout.UNSET (unlimited)
             dx = true_x[j] - true_x[i]
             dy = true_y[j] - true_y[i]
             heard = dx * dx + dy * dy <= p.radio_range * p.radio_range
