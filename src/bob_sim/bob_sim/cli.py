@@ -5,10 +5,10 @@ import sys
 from collections.abc import Sequence
 
 from bob_interfaces.validation import ParameterError
-from bob_sim.commands import draw, export, reproduce, view
+from bob_sim.commands import adaptive, composition, confirm, draw, export, factorial, lost_runs, reproduce, view
 from bob_sim.commands import run as run_command
 from bob_sim.commands import sweep as sweep_command
-from bob_sim.commands.scenario_args import one_line_errors
+from bob_sim.scenario.shortcuts import one_line_errors
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -19,6 +19,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     draw.add_parser(commands)
     sweep_command.add_parser(commands)
     reproduce.add_parser(commands)
+    confirm.add_parser(commands)
+    lost_runs.add_parser(commands)
+    adaptive.add_parser(commands)
+    factorial.add_parser(commands)
+    composition.add_parser(commands)
     view.add_parser(commands)
     export.add_parser(commands)
     args = parser.parse_args(argv)

@@ -14,8 +14,8 @@ from bob_metrics.metrics import theta, xi
 from bob_sim.engine import kernels, sea
 from bob_sim.engine.layout import AGENTS, TARGETS, params_record
 from bob_sim.scenario import Scenario
+from bob_sim.scenario.sea import SensingParams
 from bob_sim.world.placement import agent_start, target_start
-from bob_sim.world.sensing import SensingParams
 from bob_target import policy
 
 
@@ -52,7 +52,7 @@ class BatchSimulation:
                     *target_start(key, m, arena), arena, lambda d, s=stream, k=key: uniform(k, s, 0, d)
                 )
                 self.targets[r, m] = TARGETS.pack(o)
-        # The compiled loop this sea needs (MODEL.md section 9) and the arrays it advances: the ideal step; a
+        # The compiled loop this sea needs (docs/model.md section 9) and the arrays it advances: the ideal step; a
         # sea of the sensors alone, where every buoy hears all, so the ideal step's neighbour search serves
         # (sea.step_sensed); any other sea or an adaptive k, with the beacons held and those in flight.
         agent = scenario.agent
