@@ -24,7 +24,7 @@ def test_with_no_rows_every_window_point_is_needed() -> None:
     assert all(f.replicas == composition.REPLICAS for f in needed)
 
 
-def test_the_curves_read_each_peak_back() -> None:
+def test_the_curves_read_each_peak_back(tmp_path) -> None:
     rng = np.random.default_rng(6)
     rows = []
     for targets in composition.TARGETS:
@@ -42,3 +42,7 @@ def test_the_curves_read_each_peak_back() -> None:
     assert by[(0, 1)].peak.theta.value == pytest.approx(0.02 * 14.0, rel=0.1)  # Theta is linear in k here
     assert len(composition.table(found)) == 2 + len(composition.COMPOSITIONS)
     assert composition.fits(found)[1][0] < 0  # k* falls with the share of fast agents
+    text = composition.section(found, {"new": 776}, "figures")
+    assert "k* x 0.70 from 0 to 50 fast" in text and text.count("\n| ") == 1 + len(composition.COMPOSITIONS)
+    composition.plot(found, tmp_path / "composition.png")
+    assert (tmp_path / "composition.png").read_bytes()[:4] == b"\x89PNG"

@@ -61,7 +61,7 @@ def _synthetic(planned: list, xi, lost_every: int = 0) -> list[dict]:
     return rows
 
 
-def test_the_effects_read_back_what_the_rows_hold() -> None:
+def test_the_effects_read_back_what_the_rows_hold(tmp_path) -> None:
     def xi(config: dict) -> float:
         fleet, arena = config["fleet"], config["world"]["arena"]
         if fleet["agents"] == 40:  # split-k: (6, 14) 20% above every common cell
@@ -84,3 +84,10 @@ def test_the_effects_read_back_what_the_rows_hold() -> None:
         assert factorial.persists(effect)["split-k"] is True
     assert "| straight | leaky | synchronous | 0.5, 1 |" in "\n".join(factorial.table(found))
     assert len(factorial.main_effects(found)) == 2 + 4
+    decided = "\n".join(factorial.decisions(found))
+    assert "**split-k**" in decided and "Holds at 16 of 16 combinations" in decided and "survives every" in decided
+    assert "4 of 20 lost" not in decided and "32 of 160 lost" in decided  # 8 combinations of 20 runs, 4 lost each
+    text = factorial.section(found, {"runs": 4160, "cpu_s": 3600.0, "versions": ["v"]}, "figures")
+    assert text.startswith("## factorial:") and "![factorial](figures/factorial.png)" in text
+    factorial.plot(found, tmp_path / "factorial.png")
+    assert (tmp_path / "factorial.png").read_bytes()[:4] == b"\x89PNG"

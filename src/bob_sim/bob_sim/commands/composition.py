@@ -6,9 +6,11 @@ from pathlib import Path
 
 from bob_interfaces.validation import check_int
 from bob_sim.experiments import composition
+from bob_sim.experiments import figures as registry
 from bob_sim.experiments.confirmatory import run
 from bob_sim.experiments.confirmatory.measures import Pool
 from bob_sim.experiments.figure import PAPER_STEPS
+from bob_sim.experiments.report import figures_name, report_order, write_report
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -22,7 +24,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         if name == "run":
             action.add_argument("--workers", type=int, default=2, metavar="W")
         else:
-            action.add_argument("--figure", type=Path, metavar="PNG", help="draw k* and Theta* here")
+            action.add_argument(
+                "--report", type=Path, metavar="DIR", help="write the section and figure into DIR's report"
+            )
     parser.set_defaults(handler=handle)
 
 
@@ -34,12 +38,16 @@ def handle(args: argparse.Namespace) -> int:
         made = run.run(args.out, args.workers, _progress, needed, PAPER_STEPS, composition.SEED)
         print(f"\ncomposition: {made} runs made; rows in {args.out}")
         return 0
-    found = composition.curves(Pool.of(stored + run.stored_rows(args.out)))
+    new = run.stored_rows(args.out)
+    found = composition.curves(Pool.of(stored + new))
     print("\n".join(composition.table(found)))
     for targets, (slope, intercept) in composition.fits(found).items():
         print(f"J = {targets}: log k* = {intercept:.3f} {slope:+.3f} x (share of fast agents)")
-    if args.figure:
-        composition.plot(found, args.figure)
+    if args.report:
+        composition.plot(found, args.report / figures_name("full") / "composition.png")
+        text = composition.section(found, {"new": len(new)}, figures_name("full"))
+        path = write_report(args.report, None, report_order(registry.names()), {"composition": text})
+        print(f"composition: section in {path}")
     return 0
 
 

@@ -6,7 +6,9 @@ from pathlib import Path
 
 from bob_interfaces.validation import check_int
 from bob_sim.experiments import factorial
+from bob_sim.experiments import figures as registry
 from bob_sim.experiments.confirmatory import run
+from bob_sim.experiments.report import figures_name, report_order, write_report
 
 SHORT, LONG = "short", "lost"  # the sub-directories of the 100,000-step runs and of the lost-run cell's
 
@@ -22,6 +24,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
                          help=f"the {factorial.STEPS:,}-step cells, the lost-run cell, or both (default)")  # fmt: skip
     analysing = actions.add_parser("analyse", help="the effects at every combination, and each choice's main effect")
     analysing.add_argument("--rows", type=Path, required=True, metavar="DIR")
+    analysing.add_argument("--report", type=Path, metavar="DIR", help="write the section and figure into DIR's report")
     parser.set_defaults(handler=handle)
 
 
@@ -35,10 +38,23 @@ def handle(args: argparse.Namespace) -> int:
                                factorial.SEED, factorial.run_measured)  # fmt: skip
                 print(f"\nfactorial: {made} {name} runs made; rows in {args.out / name}")
         return 0
-    found = factorial.effects(run.stored_rows(args.rows / SHORT), run.stored_rows(args.rows / LONG))
+    short, long = run.stored_rows(args.rows / SHORT), run.stored_rows(args.rows / LONG)
+    found = factorial.effects(short, long)
+    print("\n".join(factorial.decisions(found)))
     print("\n".join(factorial.table(found)))
     print()
     print("\n".join(factorial.main_effects(found)))
+    if args.report:
+        rows = short + long
+        about = {
+            "runs": len(rows),
+            "cpu_s": sum(r["cpu_s"] for r in rows),
+            "versions": sorted({r["version"] for r in rows}),
+        }
+        factorial.plot(found, args.report / figures_name("full") / "factorial.png")
+        text = factorial.section(found, about, figures_name("full"))
+        path = write_report(args.report, None, report_order(registry.names()), {"factorial": text})
+        print(f"factorial: section in {path}")
     return 0
 
 

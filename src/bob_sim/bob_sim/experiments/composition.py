@@ -124,3 +124,31 @@ def fits(found: Sequence[Curve]) -> Mapping[int, tuple[float, float]]:
         slope, intercept = np.polyfit(share, logs, 1)
         result[targets] = (float(slope), float(intercept))
     return result
+
+
+def section(found: Sequence[Curve], about: Mapping, figures: str) -> str:
+    """The report's composition section: the answer to the paper's open question."""
+    from bob_sim.experiments.report import wrap
+
+    slopes = fits(found)
+    trend = "; ".join(f"J = {j}: k* x {math.exp(slope):.2f} from 0 to 50 fast" for j, (slope, _) in slopes.items())
+    lines = [
+        "## composition: how k* varies with the swarm's composition (the paper's open question)",
+        "",
+        wrap(
+            "k* and Theta at k* for 50 agents of which 0 to 50 are BoB-1, J = 1, 2, 3 (t_mem = 20, L = 30, "
+            "400,000 steps), each the smoothed peak of the confirmatory analysis (a quadratic in log k over the "
+            "curve's window, lost runs left out; PREREGISTRATION.md), on every exploratory run at those "
+            f"configurations and {about['new']:,} new runs (seed {SEED}, `bob-sim composition run`, rows in "
+            f"`data/composition/`) where no curve existed. Exploratory. The fit of log k* on the share of fast "
+            f"agents: {trend}."
+        ),
+        "",
+        f"![composition]({figures}/composition.png)",
+        "",
+        *table(found),
+        "",
+        "(edge): the interval reaches an end of the window, which may not hold the peak.",
+        "",
+    ]
+    return "\n".join(lines)

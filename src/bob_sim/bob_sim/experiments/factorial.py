@@ -1,7 +1,7 @@
 """The modelling choices where the paper and its group's reference code differ, crossed in a full factorial, at
 the cells where this project disagrees with the paper and where runs are lost.
 
-The four choices (MODEL.md sections 3 and 4), each with the project's default first:
+The four choices (docs/model.md, sections 3 and 4), each with the project's default first:
 - the target's free motion: straight on (the reference code) or towards random waypoints (the paper's prose);
 - its encounter counter: leaky (the reference code) or strict, reset when free (the paper's "consecutive");
 - the agents' update order: synchronous (the project) or sequential, in index order (the reference code);
@@ -24,6 +24,7 @@ import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -258,3 +259,112 @@ def main_effects(found: Sequence[Effects]) -> list[str]:
             cells.append(" -> ".join(f"{a} of {n}" for a, n in pooled.values()))
         lines.append(f"| {choice} ({default} -> {alternative}) | " + " | ".join(cells) + " |")
     return lines
+
+
+DISAGREEMENTS = {
+    "split-k": "(6, 14) beats the best common k by more than 2% (the paper: no differentiated k does)",
+    "theta*": "Theta* at J = 3 exceeds Theta* at J = 1 by more than 10% (the paper: the same whatever J)",
+    "saturation": "the saturation boundary lies below half the paper's 1 agent per unit area",
+}
+
+
+def decisions(found: Sequence[Effects]) -> list[str]:
+    """For each disagreement: at how many combinations it holds, is gone or cannot be told, and whether it belongs
+    to one choice (gone exactly where that choice takes its alternative) or survives all of them; then the lost
+    runs by free motion."""
+    lines = []
+    for key, what in DISAGREEMENTS.items():
+        held = [persists(e)[key] for e in found]
+        gone = [e.combination for e, h in zip(found, held, strict=True) if h is False]
+        text = (f"- **{key}**: {what}. Holds at {held.count(True)} of {len(found)} combinations, gone at "
+                f"{held.count(False)}, undecided at {held.count(None)}.")  # fmt: skip
+        if held.count(True) == len(found):
+            text += " It survives every combination of the four choices: it is not a modelling choice's."
+        else:
+            owners = [choice for choice, (_, (alternative, _)) in CHOICES.items()
+                      if gone and all(c.is_(choice, alternative) for c in gone)]  # fmt: skip
+            if owners:
+                text += f" Where it is gone, {' and '.join(owners)} take the reference code's or paper's value."
+            text += " Gone at: " + ("; ".join(c.name for c in gone) if gone else "none") + "."
+        lines.append(text)
+    for label in ("straight", "waypoint"):
+        mine = [e for e in found if e.combination.is_("free motion", label)]
+        lost, runs = sum(e.lost[0] for e in mine), sum(e.lost[1] for e in mine)
+        gaps = sum(e.gaps[0] for e in mine)
+        low, high = wilson(lost, runs)
+        g_low, g_high = wilson(gaps, runs)
+        share = f"{100 * lost / runs:.1f}% [{100 * low:.1f}%, {100 * high:.1f}%]" if runs else "-"
+        lines.append(f"- **lost runs, {label} free motion** (45 BoB-1 + 5 BoB-0, J = 1, k = {LOST_K}, "
+                     f"{LOST_STEPS:,} steps, over the other choices' 8 combinations): {lost} of {runs} lost "
+                     f"({share}); {gaps} of {runs} with an unseen stretch of at least {GAP:,} steps "
+                     f"({100 * g_low:.1f}% to {100 * g_high:.1f}%).")  # fmt: skip
+    return lines
+
+
+def plot(found: Sequence[Effects], path: Path) -> None:
+    """The three disagreements' effects at each of the 16 combinations, with 95% intervals and the band the
+    paper's reading allows."""
+    from bob_sim.experiments import plots
+
+    panels = (
+        ("(6,14) vs best common k (log ratio)", lambda e: e.split_vs_common, (-NEGLIGIBLE, NEGLIGIBLE)),
+        ("Θ*(J=3) / Θ*(J=1) (log ratio)", lambda e: e.theta_j3_j1, (-SAME, SAME)),
+        ("saturation boundary (agents per unit area)", lambda e: e.saturation,
+         (PAPER_HIGH / math.exp(FACTOR), PAPER_HIGH * math.exp(FACTOR))),
+    )  # fmt: skip
+    figure, axes = plots.canvas(3, "The disagreements at each combination of the modelling choices (95% CI; "
+                                "grey: the paper's reading)", width=4.2, height=5.5)  # fmt: skip
+    ys = np.arange(len(found))[::-1]
+    for ax, (label, get, band) in zip(axes, panels, strict=True):
+        ax.axvspan(*band, color="grey", alpha=0.25)
+        for y, e in zip(ys, found, strict=True):
+            quantity = get(e)
+            low, high = quantity.interval()
+            value = quantity.value
+            finite = [v for v in (low, value, high) if math.isfinite(v) and v > 0] if "boundary" in label else None
+            if finite == []:
+                continue
+            colour = "tab:green" if e.combination.is_("free motion", "waypoint") else "tab:blue"
+            ax.plot([low, high], [y, y], color=colour)
+            ax.plot([value], [y], marker="o", markersize=4, color=colour)
+        ax.set(xlabel=label)
+        if "boundary" in label:
+            ax.set_xscale("log")
+    axes[0].set_yticks(ys, [e.combination.name for e in found], fontsize=6)
+    for ax in axes[1:]:
+        ax.set_yticks(ys, [""] * len(found))
+    plots.save(figure, path)
+
+
+def section(found: Sequence[Effects], about: Mapping, figures: str) -> str:
+    """The report's factorial section."""
+    from bob_sim.experiments.report import wrap
+
+    intro = wrap(
+        f"The four choices where the paper and its reference code differ ([model.md](model.md), sections 3 and 4), "
+        f"crossed (16 combinations: free motion straight or "
+        f"waypoint, counter leaky or strict, update synchronous or sequential, (c, omega) = (0.5, 1) or "
+        f"(2, 2); the project's defaults first), at the cells of this report's disagreements with the paper "
+        f"and at a cell that loses runs (`bob-sim factorial run`, `bob_sim.experiments.factorial`). Seed "
+        f"{SEED}; {REPLICAS} replicas of {STEPS:,} steps per cell, {LOST_REPLICAS} of {LOST_STEPS:,} at the "
+        f"lost-run cell; {about['runs']:,} runs, {about['cpu_s'] / 3600:.1f} core-hours, code "
+        f"{', '.join(about['versions'])}. Lost runs are left out of the means, as in the confirmatory "
+        f"analysis. Exploratory: looked at once, not pre-registered."
+    )
+    lines = [
+        "## factorial: the modelling choices where the paper and its reference code differ",
+        "",
+        intro,
+        "",
+        f"![factorial]({figures}/factorial.png)",
+        "",
+        *decisions(found),
+        "",
+        *table(found),
+        "",
+        "Main effects (each choice's alternative minus its default, averaged over the other choices):",
+        "",
+        *main_effects(found),
+        "",
+    ]
+    return "\n".join(lines)
