@@ -119,3 +119,18 @@ def test_fresh_replicas_draw_other_keys_and_compact_rows_leave_the_config_to_the
     assert grid_replicas.xi_per_replica() != sim.xi_per_replica()
     with pytest.raises(ParameterError, match="first_replica differs"):
         run_sweep("evasive", overrides, [{"agent.t_mem": 5}], 2, out, workers=1, resume=True, compact=True)
+
+
+def test_a_resume_that_runs_nothing_keeps_the_manifest_as_it_was(tmp_path: Path) -> None:
+    from bob_sim.experiments.sweep import run_sweep
+
+    out = tmp_path / "sweep"
+    overrides = {"fleet.agents": 6, "world.arena": 6.0, "run.steps": 200}
+    run_sweep("evasive", overrides, [{"fleet.k": 2}], 2, out, workers=1, compact=True)
+    manifest = json.loads((out / "sweep.json").read_text())
+    (out / "sweep.json").write_text(json.dumps({**manifest, "version": "0.1.0+gold"}))
+    run_sweep("evasive", overrides, [{"fleet.k": 2}], 2, out, workers=1, resume=True, compact=True)
+    assert json.loads((out / "sweep.json").read_text())["version"] == "0.1.0+gold"  # re-analysis only
+    run_sweep("evasive", overrides, [{"fleet.k": 2}], 3, out, workers=1, resume=True, compact=True)
+    grown = json.loads((out / "sweep.json").read_text())
+    assert grown["replicas"] == 3 and grown["version"] != "0.1.0+gold"  # grown: the version that grew it

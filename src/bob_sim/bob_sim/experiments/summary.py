@@ -12,6 +12,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+from matplotlib.ticker import NullLocator
 
 from bob_sim.experiments import plots
 from bob_sim.experiments.claims import Verdict
@@ -182,20 +183,29 @@ def forest(claims: Mapping[str, list[dict]], confirmatory: Mapping | None, same:
             if cid in found:
                 _row(paper_ax, len(rows) - 1 - y + offset, *_margins(found[cid]), found[cid]["verdict"], filled)
     paper_ax.set_yticks(range(len(rows)), [f"{cid} {SHORT[cid]}" for cid in reversed(rows)], fontsize=7)
-    paper_ax.set_xscale("symlog", linthresh=0.05)
-    paper_ax.set(xlabel="margin beyond the threshold (log ratio; > 0 supports)", xlim=(-1.2, 2.5),
+    _symlog(paper_ax, 0.05, (-1.0, -0.2, -0.05, 0.0, 0.05, 0.2, 1.0), (-1.2, 2.5))
+    paper_ax.set(xlabel="margin beyond the threshold (log ratio; > 0 supports)",
                  title="the paper's claims: ● confirmatory, ○ exploratory rows")  # fmt: skip
     project = [(name, c) for name in PROJECT for c in claims.get(name, []) if "test" in c]
     for y, (_, c) in enumerate(project):
         _row(project_ax, len(project) - 1 - y, c["value"], c["low"], c["high"], c["verdict"], True)
     project_ax.set_yticks(range(len(project)), [_label(n, c["text"]) for n, c in reversed(project)], fontsize=6)
-    project_ax.set_xscale("symlog", linthresh=0.01)
+    _symlog(project_ax, 0.01, (-10.0, -1.0, -0.1, -0.01, 0.0, 0.01, 0.1, 1.0), None)
     project_ax.set(xlabel="the deciding test's quantity (> 0 supports)", title="the project's claims (exploratory)")
     for ax in (paper_ax, project_ax):
         ax.axvline(0, color="black", linewidth=0.8)
         ax.grid(axis="x", alpha=0.3)
         ax.title.set_fontsize(9)
     plots.save(figure, path)
+
+
+def _symlog(ax, linear: float, ticks: Sequence[float], limits: tuple[float, float] | None) -> None:
+    """A symmetric log axis, linear within +-`linear`, with the given ticks written as plain numbers."""
+    ax.set_xscale("symlog", linthresh=linear)
+    if limits:
+        ax.set_xlim(*limits)
+    ax.set_xticks(list(ticks), [f"{t:g}" for t in ticks], fontsize=7)
+    ax.xaxis.set_minor_locator(NullLocator())
 
 
 def _margins(record: Mapping) -> tuple[float, float, float]:

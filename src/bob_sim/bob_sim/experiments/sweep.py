@@ -168,6 +168,8 @@ def _check_manifest(path: Path, manifest: dict, config: dict | None, resume: boo
     record = {**manifest, "config": config, "version": code_version()}
     if resume and path.exists():
         previous, now = json.loads(path.read_text()), json.loads(json.dumps(manifest))
+        if all(previous.get(key) == value for key, value in now.items()):
+            return  # the same sweep: its manifest keeps the code version that started or last grew it
         for key in now:
             was = previous.get(key)
             grown = (key == "replicas" and isinstance(was, int) and was <= now[key]) or (
