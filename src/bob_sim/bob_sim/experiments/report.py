@@ -302,10 +302,12 @@ def cost_section(costs: dict[str, dict], bench: dict | None) -> str:
     lines = [
         "## Full-fidelity cost",
         "",
-        "Extrapolated from the per-step cost measured in the runs above, by each run's CPU time or, where the "
-        "rows do not record it, by its wall time, which other load on the machine inflates (one run is one "
-        "task; tasks are independent, so wall time is core time divided by the number of Dask workers, as long "
-        "as there are more tasks than workers):",
+        wrap(
+            "Extrapolated from the per-step cost measured in the runs above, by each run's CPU time or, where the "
+            "rows do not record it, by its wall time, which other load on the machine inflates (one run is one "
+            "task; tasks are independent, so wall time is core time divided by the number of Dask workers, as long "
+            "as there are more tasks than workers):"
+        ),
         "",
         "| figure | full runs, at most | core-hours | wall h, 2 workers | 8 workers | 32 workers | timed by |",
         "|---|---|---|---|---|---|---|",

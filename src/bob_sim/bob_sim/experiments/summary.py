@@ -8,6 +8,7 @@ confirmatory verdicts (`bob-sim confirm analyse --json`) on the confirmatory row
 import json
 import math
 import re
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -144,10 +145,13 @@ def summary(claims: Mapping[str, list[dict]], confirmatory: Mapping | None, same
     lines = [
         "## Summary",
         "",
-        "The paper's 25 claims were tested twice: on the exploratory runs of this report (seed 0, looked at "
-        "several times as replicas were added), and by a confirmatory run pre-registered before it ran "
-        "([PREREGISTRATION.md](PREREGISTRATION.md): new seed, fixed estimands, relative thresholds, one look). "
-        "The project's own findings (a sea that is not ideal, adaptive k) are exploratory and counted apart.",
+        textwrap.fill(
+            "The paper's 25 claims were tested twice: on the exploratory runs of this report (seed 0, looked at "
+            "several times as replicas were added), and by a confirmatory run pre-registered before it ran "
+            "([PREREGISTRATION.md](PREREGISTRATION.md): new seed, fixed estimands, relative thresholds, one look). "
+            "The project's own findings (a sea that is not ideal, adaptive k) are exploratory and counted apart.",
+            120,
+        ),
         "",
         f"- **The paper's claims**, {status}.",
         f"- The exploratory report's verdicts on the same 25 claims (its own rules): {_tally(report_verdicts)}.",
@@ -181,7 +185,7 @@ def forest(claims: Mapping[str, list[dict]], confirmatory: Mapping | None, same:
         found = {c["id"]: c for c in source["claims"]}
         for y, cid in enumerate(rows):
             if cid in found:
-                _row(paper_ax, len(rows) - 1 - y + offset, *_margins(found[cid]), found[cid]["verdict"], filled)
+                _row(paper_ax, len(rows) - 1 - y + offset, *_margins(found[cid]), found[cid]["verdict"], filled, 2.3)
     paper_ax.set_yticks(range(len(rows)), [f"{cid} {SHORT[cid]}" for cid in reversed(rows)], fontsize=7)
     _symlog(paper_ax, 0.05, (-1.0, -0.2, -0.05, 0.0, 0.05, 0.2, 1.0), (-1.2, 2.5))
     paper_ax.set(xlabel="margin beyond the threshold (log ratio; > 0 supports)",
@@ -216,12 +220,14 @@ def _margins(record: Mapping) -> tuple[float, float, float]:
     return float(values[0]), float(values[1]), float(values[2])
 
 
-def _row(ax, y: float, value: float, low: float, high: float, verdict: str, filled: bool) -> None:
+def _row(ax, y: float, value: float, low: float, high: float, verdict: str, filled: bool, limit: float = 1e6) -> None:
+    """One test: its interval and value, a value beyond `limit` (infinite, say) as an arrow head at the limit."""
     colour = VERDICT_COLOURS[verdict]
-    limit = 1e6
+    beyond = abs(value) > limit
     value, low, high = (float(np.clip(v, -limit, limit)) for v in (value, low, high))
     ax.plot([low, high], [y, y], color=colour, linewidth=1.5)
-    ax.plot([value], [y], marker="o", markersize=4, color=colour, markerfacecolor=colour if filled else "white")
+    marker = (">" if value > 0 else "<") if beyond else "o"
+    ax.plot([value], [y], marker=marker, markersize=5, color=colour, markerfacecolor=colour if filled else "white")
 
 
 def _label(section: str, text: str, width: int = 48) -> str:
