@@ -289,7 +289,7 @@ def test_sea_judges_each_degradation_from_the_ideal_end() -> None:
 
     found = sea.check(synthetic(sea.FIGURE, means))
     assert verdicts(found) == [S, S, N, S]  # range, loss, pose noise (flat: no fall), detection
-    assert "unlimited" in "\n".join(found.table)
+    assert "unlimited" in "\n".join(found.details)
     assert sea.FIGURE.held_out({}) == [] and sea.FIGURE.runs(True)[1] == 0
 
 
@@ -319,9 +319,13 @@ def test_adaptive_compares_each_rule_with_the_best_fixed_k_and_k14_on_fresh_repl
     groups = [adaptive.group(c) for c in adaptive.SUITE]
     assert [groups.count(g) for g in adaptive.GROUPS] == [12, 52, 36]
     assert list(adaptive.SUITE)[:64] == list(adaptive.TUNING | adaptive.HELD_OUT)  # the unseen ones append
-    conditions = found.table[found.table.index("") + 3]
+    conditions = found.details[found.details.index("") + 3]
     assert conditions.endswith(f"| {engagement:.3f} | {anchored:.3f} |")  # each rule's ratio to the best fixed k
-    summary = found.table[2 : found.table.index("")]
+    baselines = {row.split(" | ")[0].strip("| "): row for row in found.table[2:]}
+    assert list(baselines) == ["oracle", "k = 8 everywhere", "k = 14 everywhere", "`engagement`", "`anchored`"]
+    assert "| 12 of 12; 1.00; 1.000 |" in baselines["k = 8 everywhere"]  # the peak is at k = 8 everywhere
+    assert f"{engagement:.2f}; {engagement:.3f} |" in baselines["`engagement`"]
+    summary = found.details[2 : found.details.index("")]
     assert len(summary) == 2 * len(set(adaptive.SUITE.values()))  # per departure and rule
     at_goal, above = 12 * (anchored >= 0.95), 12 * (anchored * 0.5 > 0.5 - 0.002 * 6**2)  # k = 14: 6 from the peak
     assert summary[1] == f"| tuning | anchored | 12 | {anchored:.3f} | {anchored:.3f} | {at_goal} | {above} |"
