@@ -14,14 +14,21 @@ from pathlib import Path
 
 from bob_agent.params import PEER_FIELDS
 from bob_agent.ros.node import PARAMETERS as AGENT
+from bob_buoy.ros.drive_bridge import PARAMETERS as DRIVE_BRIDGE
+from bob_buoy.ros.gate_node import PARAMETERS as GATE
+from bob_buoy.ros.gps_bridge import PARAMETERS as GPS_BRIDGE
+from bob_buoy.ros.sensor_bridge import PARAMETERS as SENSOR_BRIDGE
 from bob_interfaces.params import markdown_table, params_of
 from bob_sim.scenario import Scenario
 from bob_sim.scenario.model import SECTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
+DEPLOY = ROOT / "docs" / "DEPLOY.md"
 PER_BUOY = {"agent": ("k", "v_max", *PEER_FIELDS)}  # set per buoy from fleet.*, not keys of a scenario file
 SECTION_TYPES = {f.name: f.type for f in dataclasses.fields(Scenario)}
-TABLES = {(ROOT / "docs" / "DEPLOY.md", "bob-agent"): AGENT} | {
+BUOY = {"bob-agent": AGENT, "bob-gps-bridge": GPS_BRIDGE, "bob-sensor-bridge": SENSOR_BRIDGE,
+        "bob-drive-bridge": DRIVE_BRIDGE, "bob-gate": GATE}  # fmt: skip
+TABLES = {(DEPLOY, name): specs for name, specs in BUOY.items()} | {
     (ROOT / "docs" / "model.md", section): {
         name: spec for name, spec in params_of(SECTION_TYPES[section]).items() if name not in PER_BUOY.get(section, ())
     }

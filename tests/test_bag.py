@@ -20,7 +20,7 @@ from bob_interfaces import topics
 from bob_interfaces.beacon import BeaconRow, beacon_values
 from bob_interfaces.ros import messages, qos
 from bob_interfaces.steps import StepClock
-from bob_sim.ros.fleet.orchestrator import main as fleet_main
+from bob_sim.ros.fleet.cli import main as fleet_main
 from bob_sim.ros.recorder.bag import BagWriter, bag_qos
 from bob_sim.ros.recorder.node import beacon_step, header_ns, modes_values, recorded_topics
 from bob_sim.version import code_version
@@ -131,7 +131,8 @@ def test_the_recorder_reads_stamps_from_serialized_bytes_and_survives_other_shap
 def test_recorded_topics_follow_the_contract_with_clock_last() -> None:
     chosen = recorded_topics(3, 2)
     contract = qos.contract(3, 2)
-    assert all(chosen[name] == contract[name] for name in chosen)
+    assert all(chosen[name] == contract[name] for name in chosen if name != "/rosout")
+    assert topics.DIAGNOSTICS in chosen and chosen["/rosout"][0] == "rcl_interfaces/msg/Log"  # a failsafe's story
     assert list(chosen)[-1] == topics.CLOCK
     assert "/bob_2/beacon" in chosen and "/bob_2/inbox" not in chosen and "/target_1/contacts" not in chosen
     names = list(chosen)
